@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.22)
+project(scarasim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(SCARASIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SCARASIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SCARASIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra)
+if(SCARASIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(Boost REQUIRED COMPONENTS iostreams)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
+
+configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/scarasim/version.hpp @ONLY)
+
+# The one library that the CLI, the tests and the benchmarks link.
+add_library(scarasim_lib STATIC
+  src/error.cpp
+  src/robot_model.cpp
+  src/presets.cpp
+  src/kinematics.cpp
+  src/dynamics.cpp
+  src/cli.cpp
+)
+target_include_directories(scarasim_lib PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(scarasim_lib PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::cvode_shared CLI11::CLI11 yaml-cpp PkgConfig::INIH Boost::iostreams)
+set_target_properties(scarasim_lib PROPERTIES OUTPUT_NAME scarasim)
+
+add_executable(scarasim src/main.cpp)
+target_link_libraries(scarasim PRIVATE scarasim_lib)
+
+if(SCARASIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SCARASIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,23 @@
+// Fixed-size linear-algebra aliases and angle helpers shared by every part of scarasim.
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace scarasim {
+
+using Vec2 = Eigen::Vector2d;
+using Vec4 = Eigen::Vector4d;
+using Mat2 = Eigen::Matrix2d;
+using Mat4 = Eigen::Matrix4d;
+
+constexpr double kPi = 3.14159265358979323846;
+
+constexpr double deg_to_rad(double deg) { return deg * (kPi / 180.0); }
+constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }
+inline Vec2 deg_to_rad(const Vec2& deg) { return deg * (kPi / 180.0); }
+inline Vec2 rad_to_deg(const Vec2& rad) { return rad * (180.0 / kPi); }
+
+/// Wraps an angle into (-pi, pi] [rad].
+double wrap_angle(double angle);
+
+}  // namespace scarasim

@@ -1,0 +1,82 @@
+#include "scarasim/dynamics.hpp"
+
+#include <cmath>
+
+namespace scarasim {
+
+Mat2 mass_matrix(const RobotModel& model, const Vec2& q) {
+    const double cc = model.inertia_c() * std::cos(q[1]);
+    Mat2 m;
+    m << model.inertia_a() + 2.0 * cc, model.inertia_d() + cc,  //
+        model.inertia_d() + cc, model.inertia_d();
+    return m;
+}
+
+Mat2 coriolis_matrix(const RobotModel& model, const Vec2& q, const Vec2& qd) {
+    const double h = model.inertia_c() * std::sin(q[1]);
+    Mat2 c;
+    c << -h * qd[1], -h * (qd[0] + qd[1]),  //
+        h * qd[0], 0.0;
+    return c;
+}
+
+Vec2 coriolis_vector(const RobotModel& model, const Vec2& q, const Vec2& qd) {
+    const double h = model.inertia_c() * std::sin(q[1]);
+    return Vec2(-h * qd[1] * (2.0 * qd[0] + qd[1]), h * qd[0] * qd[0]);
+}
+
+Vec2 gravity_torque(const RobotModel& model, const Vec2& q) {
+    const Vec2& g = model.gravity();
+    if (g.isZero(0.0)) return Vec2::Zero();
+    const double m1 = model.link(0).mass, lg1 = model.link(0).com;
+    const CompositeLink& l2 = model.link2_with_payload();
+    const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
+    const double s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+    // -J_com^T g for each body; the columns of J_com are d p_com / dq_i.
+    const double tau2 = -l2.mass * l2.com * (-s12 * g.x() + c12 * g.y());
+    const double tau1 = -m1 * lg1 * (-s1 * g.x() + c1 * g.y()) -
+                        l2.mass * model.l1() * (-s1 * g.x() + c1 * g.y()) + tau2;
+    return Vec2(tau1, tau2);
+}
+
+Vec2 friction_torque(const RobotModel& model, const Vec2& qd) {
+    const Friction& f = model.friction();
+    Vec2 tau = f.viscous.cwiseProduct(qd);
+    for (int j = 0; j < 2; ++j)
+        if (f.coulomb[j] != 0.0) tau[j] += f.coulomb[j] * std::tanh(qd[j] / f.coulomb_smoothing);
+    return tau;
+}
+
+Vec2 inverse_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
+    return mass_matrix(model, q) * qdd + coriolis_vector(model, q, qd) + gravity_torque(model, q) +
+           friction_torque(model, qd);
+}
+
+Vec2 forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& tau) {
+    const Mat2 m = mass_matrix(model, q);
+    const Vec2 r = tau - coriolis_vector(model, q, qd) - gravity_torque(model, q) - friction_torque(model, qd);
+    // M is symmetric positive definite; its 2x2 inverse is the adjugate over the determinant.
+    const double det = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
+    return Vec2(m(1, 1) * r[0] - m(0, 1) * r[1], m(0, 0) * r[1] - m(0, 1) * r[0]) / det;
+}
+
+double kinetic_energy(const RobotModel& model, const Vec2& q, const Vec2& qd) {
+    return 0.5 * qd.dot(mass_matrix(model, q) * qd);
+}
+
+double potential_energy(const RobotModel& model, const Vec2& q) {
+    const Vec2& g = model.gravity();
+    const double q12 = q[0] + q[1];
+    const Vec2 u1(std::cos(q[0]), std::sin(q[0]));
+    const Vec2 u12(std::cos(q12), std::sin(q12));
+    const CompositeLink& l2 = model.link2_with_payload();
+    const Vec2 com1 = model.link(0).com * u1;
+    const Vec2 com2 = model.l1() * u1 + l2.com * u12;
+    return -(model.link(0).mass * com1.dot(g) + l2.mass * com2.dot(g));
+}
+
+double total_energy(const RobotModel& model, const Vec2& q, const Vec2& qd) {
+    return kinetic_energy(model, q, qd) + potential_energy(model, q);
+}
+
+}  // namespace scarasim

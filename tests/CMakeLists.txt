@@ -1,0 +1,14 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(scarasim_tests
+  test_robot_model.cpp
+  test_kinematics.cpp
+  test_dynamics.cpp
+  test_cli.cpp
+)
+target_link_libraries(scarasim_tests PRIVATE scarasim_lib GTest::gtest_main)
+target_compile_definitions(scarasim_tests PRIVATE
+  SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARASIM_BINARY="$<TARGET_FILE:scarasim>")
+add_dependencies(scarasim_tests scarasim)
+gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60)

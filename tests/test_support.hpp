@@ -1,0 +1,47 @@
+// Helpers shared by the tests: seeded random sampling and models used across files.
+#pragma once
+
+#include <random>
+
+#include "scarasim/presets.hpp"
+#include "scarasim/robot_model.hpp"
+
+namespace scarasim::test {
+
+inline RobotParameters preset_parameters(const std::string& name = "irb910sc-0.55") {
+    return *find_preset(name);
+}
+
+/// The source document's vertical arm: 0.30/0.25 m, 1/1 kg, centres at mid-link,
+/// inertias entered as m L^2 / 3, gravity [0, -9.81], wide joint limits.
+inline RobotParameters seed_vertical_arm() {
+    RobotParameters p;
+    p.name = "seed";
+    p.links[0] = {0.30, 0.15, 1.0, 1.0 * 0.30 * 0.30 / 3.0};
+    p.links[1] = {0.25, 0.125, 1.0, 1.0 * 0.25 * 0.25 / 3.0};
+    p.gravity = Vec2(0.0, -9.81);
+    p.q_min = Vec2::Constant(-10.0);
+    p.q_max = Vec2::Constant(10.0);
+    return p;
+}
+
+/// A deliberately lopsided arm: gravity at an angle, a payload, friction, off-centre masses.
+inline RobotParameters lopsided_arm() {
+    RobotParameters p;
+    p.links[0] = {0.42, 0.11, 3.7, 0.061};
+    p.links[1] = {0.27, 0.19, 1.9, 0.013};
+    p.gravity = Vec2(2.5, -9.3);
+    p.payload = 1.3;
+    p.q_min = Vec2::Constant(-10.0);
+    p.q_max = Vec2::Constant(10.0);
+    return p;
+}
+
+struct Sampler {
+    std::mt19937_64 rng;
+    explicit Sampler(uint64_t seed) : rng(seed) {}
+    double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); }
+    Vec2 uniform2(double lo, double hi) { return Vec2(uniform(lo, hi), uniform(lo, hi)); }
+};
+
+}  // namespace scarasim::test
