@@ -30,11 +30,17 @@ configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/scarasim
 
 # The one library that the CLI, the tests and the benchmarks link.
 add_library(scarasim_lib STATIC
+  src/types.cpp
   src/error.cpp
   src/robot_model.cpp
   src/presets.cpp
   src/kinematics.cpp
   src/dynamics.cpp
+  src/time_scaling.cpp
+  src/path.cpp
+  src/trajectory.cpp
+  src/task.cpp
+  src/planner.cpp
   src/cli.cpp
 )
 target_include_directories(scarasim_lib PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -1,1 +1,4 @@
+find_package(benchmark REQUIRED)
 
+add_executable(bench_kernels bench_kernels.cpp)
+target_link_libraries(bench_kernels PRIVATE scarasim_lib benchmark::benchmark)

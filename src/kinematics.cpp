@@ -88,36 +88,59 @@ void classify_limits(const RobotModel& model, IkSolution& s) {
 
 }  // namespace
 
-IkSolution inverse_kinematics(const RobotModel& model, const Vec2& p, Elbow elbow) {
-    const double l1 = model.l1(), l2 = model.l2();
-    const double sign = elbow == Elbow::righty ? 1.0 : -1.0;
-    const double gamma = std::atan2(p.y(), p.x());
-    const double cos_q2 = (p.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+namespace {
 
+// The elbow-independent part of the closed form: gamma = atan2(y, x), cos q2, and for a reachable
+// point |q2| and beta = atan2(L2 |sin q2|, L1 + L2 cos q2).
+struct IkGeometry {
+    IkStatus reach;
+    double gamma, abs_q2, beta;
+};
+
+IkGeometry solve_geometry(const RobotModel& model, const Vec2& p) {
+    const double l1 = model.l1(), l2 = model.l2();
+    IkGeometry g{IkStatus::ok, std::atan2(p.y(), p.x()), 0.0, 0.0};
+    const double cos_q2 = (p.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    if (cos_q2 > 1.0 + kBoundaryTolerance) {
+        g.reach = IkStatus::beyond_reach;
+    } else if (cos_q2 < -1.0 - kBoundaryTolerance) {
+        g.reach = IkStatus::inside_inner_hole;
+    } else {
+        const double c2 = std::clamp(cos_q2, -1.0, 1.0);
+        const double s2 = std::sqrt((1.0 - c2) * (1.0 + c2));
+        g.abs_q2 = std::atan2(s2, c2);
+        g.beta = std::atan2(l2 * s2, l1 + l2 * c2);
+    }
+    return g;
+}
+
+IkSolution solution_for(const RobotModel& model, const IkGeometry& g, Elbow elbow) {
+    const double sign = elbow == Elbow::righty ? 1.0 : -1.0;
     IkSolution s;
     s.elbow = elbow;
-    if (cos_q2 > 1.0 + kBoundaryTolerance) {
-        s.status = IkStatus::beyond_reach;
-        s.q = Vec2(fit_turn(gamma, model.q_min()[0], model.q_max()[0]), 0.0);
-        return s;
+    s.status = g.reach;
+    double q1 = g.gamma - sign * g.beta, q2 = sign * g.abs_q2;
+    if (g.reach == IkStatus::beyond_reach) {
+        q1 = g.gamma;  // stretched towards the point
+        q2 = 0.0;
+    } else if (g.reach == IkStatus::inside_inner_hole) {
+        q1 = model.l1() >= model.l2() ? g.gamma : g.gamma + kPi;  // folded towards the point
+        q2 = sign * kPi;
     }
-    if (cos_q2 < -1.0 - kBoundaryTolerance) {
-        s.status = IkStatus::inside_inner_hole;
-        const double q1 = l1 >= l2 ? gamma : gamma + kPi;
-        s.q = Vec2(fit_turn(q1, model.q_min()[0], model.q_max()[0]), sign * kPi);
-        return s;
-    }
-    const double c2 = std::clamp(cos_q2, -1.0, 1.0);
-    const double s2 = sign * std::sqrt((1.0 - c2) * (1.0 + c2));
-    const double q2 = std::atan2(s2, c2);
-    const double q1 = gamma - std::atan2(l2 * s2, l1 + l2 * c2);
     s.q = Vec2(fit_turn(q1, model.q_min()[0], model.q_max()[0]), q2);
-    classify_limits(model, s);
+    if (s.status == IkStatus::ok) classify_limits(model, s);
     return s;
 }
 
+}  // namespace
+
+IkSolution inverse_kinematics(const RobotModel& model, const Vec2& p, Elbow elbow) {
+    return solution_for(model, solve_geometry(model, p), elbow);
+}
+
 std::array<IkSolution, 2> inverse_kinematics(const RobotModel& model, const Vec2& p) {
-    return {inverse_kinematics(model, p, Elbow::righty), inverse_kinematics(model, p, Elbow::lefty)};
+    const IkGeometry g = solve_geometry(model, p);
+    return {solution_for(model, g, Elbow::righty), solution_for(model, g, Elbow::lefty)};
 }
 
 NumericalIkResult inverse_kinematics_numerical(const RobotModel& model, const Vec2& p, const Vec2& seed,

@@ -6,11 +6,6 @@
 
 namespace scarasim {
 
-double wrap_angle(double angle) {
-    double wrapped = std::remainder(angle, 2.0 * kPi);  // in [-pi, pi]
-    return wrapped <= -kPi ? wrapped + 2.0 * kPi : wrapped;
-}
-
 namespace {
 
 void require_finite(double value, const std::string& key) {

@@ -1,0 +1,65 @@
+// Motion planning: turns a task's motion list into a Trajectory, samples it with the inverse-dynamics
+// torques it needs, and checks every sample against the robot's limits.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "scarasim/task.hpp"
+#include "scarasim/trajectory.hpp"
+
+namespace scarasim {
+
+/// The start joint angles of a task [rad]: start.q, or the IK of start.xy with start.elbow
+/// (default righty). Throws TaskFailure when the start pose cannot be reached.
+Vec2 resolve_start(const Task& task, const RobotModel& model);
+
+/// Builds the segments. Throws InputError for a motion entry that is incomplete or contradictory
+/// (missing duration/limits, a circle whose centre is not given, ...), naming its key and line.
+/// What is geometrically impossible (unreachable targets, elbow changes) is left to `check_plan`.
+Trajectory plan_motion(const Task& task, const RobotModel& model);
+
+struct PlanRow {
+    TrajectorySample sample;
+    Vec2 tau = Vec2::Zero();  ///< inverse-dynamics torque the motion needs [N m]
+    double det_j = 0.0;       ///< det J [m^2]
+};
+
+/// Samples at t_k = k / rate, k = 0..floor(T rate), and at T when that is not on the grid.
+std::vector<PlanRow> sample_plan(const Trajectory& trajectory, const RobotModel& model, double rate);
+
+enum class ViolationKind { unreachable, elbow_change, singularity, joint_limit, velocity, acceleration, torque };
+const char* to_string(ViolationKind kind);
+
+/// The worst sample of one kind of violation in one segment (and one joint, where it applies).
+struct Violation {
+    ViolationKind kind;
+    int segment;          ///< index into the trajectory's segments
+    std::string where;    ///< segment label, "motion[2] (line, line 14)"
+    int line = 0;         ///< line of the motion entry in the task file
+    int joint = -1;       ///< 0 or 1; -1 where it is not about one joint
+    double time = 0.0;    ///< first sample that violates [s]
+    double value = 0.0;   ///< worst value (SI) [rad], [rad/s], [rad/s^2], [N m]
+    double limit = 0.0;   ///< the limit it is held against (SI)
+    Vec2 point = Vec2::Zero();  ///< tip position of the worst sample [m]
+    int samples = 0;      ///< how many samples violate
+    std::string message() const;
+};
+
+struct PlanReport {
+    double duration = 0.0;                    ///< [s]
+    Vec2 peak_qd = Vec2::Zero();              ///< max |qd| per joint [rad/s]
+    Vec2 peak_qdd = Vec2::Zero();             ///< max |qdd| per joint [rad/s^2]
+    Vec2 peak_tau = Vec2::Zero();             ///< max |tau| per joint [N m]
+    Vec2 rms_tau = Vec2::Zero();              ///< RMS torque per joint over the samples [N m]
+    double min_abs_det_j = 0.0;               ///< [m^2]
+    double path_length = 0.0;                 ///< tip path length over the plan [m]
+    std::vector<Violation> violations;
+    bool feasible() const { return violations.empty(); }
+};
+
+/// Checks every sample: reachable, elbow held, away from singularity (Cartesian segments), inside joint,
+/// velocity, acceleration and torque limits.
+PlanReport check_plan(const Trajectory& trajectory, const std::vector<PlanRow>& rows, const RobotModel& model);
+
+}  // namespace scarasim

@@ -1,0 +1,44 @@
+#include "scarasim/task.hpp"
+
+#include "scarasim/error.hpp"
+
+namespace scarasim {
+
+const char* to_string(ProfileKind kind) {
+    switch (kind) {
+        case ProfileKind::automatic: return "automatic";
+        case ProfileKind::cubic: return "cubic";
+        case ProfileKind::quintic: return "quintic";
+        case ProfileKind::trapezoid: return "trapezoid";
+        case ProfileKind::scurve: return "scurve";
+    }
+    return "?";
+}
+
+const char* to_string(ControllerKind kind) {
+    switch (kind) {
+        case ControllerKind::none: return "none";
+        case ControllerKind::feedforward: return "feedforward";
+        case ControllerKind::pd: return "pd";
+        case ControllerKind::computed_torque: return "computed_torque";
+    }
+    return "?";
+}
+
+int Task::line_of(const std::string& key) const {
+    std::string k = key;
+    while (!k.empty()) {
+        const auto it = lines.find(k);
+        if (it != lines.end()) return it->second;
+        const size_t cut = k.find_last_of(".[");
+        if (cut == std::string::npos) break;
+        k = k.substr(0, cut);
+    }
+    return 0;
+}
+
+InputError Task::error(const std::string& key, const std::string& message) const {
+    return InputError(key, message, file, line_of(key));
+}
+
+}  // namespace scarasim

@@ -1,0 +1,91 @@
+#include "scarasim/trajectory.hpp"
+
+#include <algorithm>
+
+namespace scarasim {
+
+double Segment::duration() const {
+    return std::visit([](const auto& m) { return m.scaling.duration(); }, motion);
+}
+
+std::string Segment::label() const {
+    std::string out = "motion[" + std::to_string(index) + "] (" + type;
+    if (line > 0) out += ", line " + std::to_string(line);
+    return out + ")";
+}
+
+Trajectory::Trajectory(const RobotModel& model, Vec2 start_q, std::vector<Segment> segments)
+    : model_(model), start_q_(std::move(start_q)), segments_(std::move(segments)) {
+    double t = 0.0;
+    for (Segment& s : segments_) {
+        s.start_time = t;
+        t += s.duration();
+    }
+}
+
+double Trajectory::duration() const { return segments_.empty() ? 0.0 : segments_.back().end_time(); }
+
+TrajectorySample Trajectory::sample_segment(size_t index, double tau) const {
+    const Segment& segment = segments_[index];
+    TrajectorySample out;
+    out.t = segment.start_time + tau;
+    out.segment = static_cast<int>(index);
+    if (const auto* joint = std::get_if<JointMotion>(&segment.motion)) {
+        const ScalarState s = joint->scaling.at(tau);
+        const Vec2 dq = joint->q1 - joint->q0;
+        out.q = tau >= joint->scaling.duration() ? joint->q1 : Vec2(joint->q0 + dq * s.s);
+        out.qd = dq * s.sd;
+        out.qdd = dq * s.sdd;
+        out.x = tip_position(model_, out.q);
+        out.xd = jacobian(model_, out.q) * out.qd;
+        out.xdd = jacobian(model_, out.q) * out.qdd + jacobian_derivative(model_, out.q, out.qd) * out.qd;
+        return out;
+    }
+    const auto& cart = std::get<CartesianMotion>(segment.motion);
+    const ScalarState s = cart.scaling.at(tau);
+    const PathPoint p = cart.path.at(s.s);
+    out.x = p.p;
+    out.xd = p.dp * s.sd;
+    out.xdd = p.ddp * (s.sd * s.sd) + p.dp * s.sdd;
+    const IkSolution ik = inverse_kinematics(model_, out.x, cart.elbow);
+    out.reachable = ik.ok();
+    out.q = ik.q;
+    const JointRates qd = joint_velocity(model_, out.q, out.xd);
+    const JointRates qdd = joint_acceleration(model_, out.q, qd.value, out.xdd);
+    out.qd = qd.value;
+    out.qdd = qdd.value;
+    out.damped = qd.damped || qdd.damped;
+    return out;
+}
+
+TrajectorySample Trajectory::sample(double t) const {
+    if (segments_.empty() || t < 0.0) {
+        TrajectorySample rest;
+        rest.t = t;
+        rest.q = start_q_;
+        rest.x = tip_position(model_, start_q_);
+        return rest;
+    }
+    // The segment that contains t; at a junction the later one (equal states there).
+    auto it = std::upper_bound(segments_.begin(), segments_.end(), t,
+                               [](double time, const Segment& s) { return time < s.start_time; });
+    size_t i = static_cast<size_t>(it - segments_.begin()) - 1;
+    if (t >= duration()) {
+        i = segments_.size() - 1;
+        TrajectorySample end = sample_segment(i, segments_[i].duration());
+        end.t = t;
+        end.qd.setZero();
+        end.qdd.setZero();
+        end.xd.setZero();
+        end.xdd.setZero();
+        return end;
+    }
+    return sample_segment(i, t - segments_[i].start_time);
+}
+
+Vec2 Trajectory::end_q() const {
+    if (segments_.empty()) return start_q_;
+    return sample_segment(segments_.size() - 1, segments_.back().duration()).q;
+}
+
+}  // namespace scarasim
