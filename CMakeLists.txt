@@ -41,6 +41,9 @@ add_library(scarasim_lib STATIC
   src/trajectory.cpp
   src/task.cpp
   src/planner.cpp
+  src/cvode_integrator.cpp
+  src/controller.cpp
+  src/simulation.cpp
   src/cli.cpp
 )
 target_include_directories(scarasim_lib PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -5,6 +5,7 @@ add_executable(scarasim_tests
   test_robot_model.cpp
   test_kinematics.cpp
   test_dynamics.cpp
+  test_simulation.cpp
   test_cli.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_lib GTest::gtest_main)

@@ -1,0 +1,58 @@
+// RAII wrapper of SUNDIALS CVODE for small dense ODE systems y' = f(t, y) with root functions.
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace scarasim {
+
+/// The ODE a CvodeIntegrator integrates. Implementations must not allocate in rhs() or roots().
+class OdeSystem {
+public:
+    virtual ~OdeSystem() = default;
+    virtual int size() const = 0;
+    /// ydot = f(t, y).
+    virtual void rhs(double t, const double* y, double* ydot) = 0;
+    virtual int root_count() const { return 0; }
+    /// g_i(t, y); CVODE stops where one changes sign.
+    virtual void roots(double /*t*/, const double* /*y*/, double* /*g*/) {}
+};
+
+struct IntegratorStats {
+    long steps = 0;               ///< internal steps
+    long rhs_evaluations = 0;     ///< calls of f, including those for the finite-difference Jacobian
+    long jacobian_evaluations = 0;
+    long error_test_failures = 0;
+    long nonlinear_failures = 0;
+};
+
+class CvodeIntegrator {
+public:
+    enum class Method { bdf, adams };
+
+    /// BDF (stiff) or Adams–Moulton, Newton iteration with a dense linear solver and CVODE's
+    /// difference-quotient Jacobian; scalar tolerances.
+    CvodeIntegrator(OdeSystem& system, Method method, double rtol, double atol);
+    ~CvodeIntegrator();
+    CvodeIntegrator(const CvodeIntegrator&) = delete;
+    CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+
+    /// Sets the state y(t0). Call before the first advance.
+    void reset(double t0, const double* y0);
+
+    enum class Outcome { reached, root };
+    /// Integrates to `t_out` (CV_NORMAL: the solver steps past it and interpolates). Returns root with
+    /// `t` set to the root time and `root_signs` (one per root function: +1/-1 rising/falling, 0 none)
+    /// when a root function crossed zero first. y holds the state at `t`. Throws std::runtime_error
+    /// naming the CVODE call on failure.
+    Outcome advance(double t_out, double& t, double* y, int* root_signs = nullptr);
+
+    IntegratorStats stats() const;
+    void set_max_steps(long steps);
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace scarasim

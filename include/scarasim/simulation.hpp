@@ -1,0 +1,60 @@
+// Closed-loop simulation: the forward-dynamics ODE of the plant under a controller, integrated by CVODE
+// with output at exact times and joint limits as hard events.
+//   d/dt [q, qd] = [qd, M(q)^-1 (sat(tau(t, q, qd)) - b(q, qd) - g(q) - tau_f(qd))]
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scarasim/controller.hpp"
+#include "scarasim/cvode_integrator.hpp"
+
+namespace scarasim {
+
+struct SimulationOptions {
+    double duration = 1.0;  ///< [s]
+    double rate = 1000.0;   ///< output rows per second [1/s]
+    double rtol = 1.0e-8;
+    double atol = 1.0e-10;
+    CvodeIntegrator::Method method = CvodeIntegrator::Method::bdf;
+    bool stop_at_joint_limits = true;
+};
+
+struct SimRow {
+    double t = 0.0;                                                 ///< [s]
+    Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();  ///< [rad], [rad/s], [rad/s^2]
+    Vec2 tau = Vec2::Zero();  ///< applied torque after saturation [N m]
+    Vec2 x = Vec2::Zero(), xd = Vec2::Zero();  ///< tip [m], [m/s]
+    double energy = 0.0;      ///< T + U of the plant [J]
+    Vec2 q_ref = Vec2::Zero(), x_ref = Vec2::Zero();  ///< reference [rad], [m]
+    double e_xy = 0.0;        ///< |x - x_ref| [m]
+};
+
+struct JointLimitEvent {
+    double time;      ///< [s]
+    int joint;        ///< 0 or 1
+    double position;  ///< [rad], the limit
+    double velocity;  ///< [rad/s] at the crossing
+};
+
+struct SimulationResult {
+    std::vector<SimRow> rows;
+    IntegratorStats stats;
+    std::optional<JointLimitEvent> limit_event;  ///< set when a joint limit stopped the run
+    std::string error;                           ///< integrator failure, "" if none
+    double max_e_xy = 0.0;                       ///< [m]
+    Vec2 max_joint_error = Vec2::Zero();         ///< max |q - q_ref| [rad]
+    std::optional<double> energy_drift;          ///< max |E - E0| / max(|E0|, T_max) where no torque acts
+    bool saturated = false;                      ///< torque saturation was active at an output time
+    double wall_time = 0.0;                      ///< [s]
+    bool ok() const { return !limit_event && error.empty(); }
+};
+
+/// Simulates the plant from (q0, qd0) under the controller, rows at t_k = k / rate and at the end.
+/// A joint limit crossing ends the run there (limit_event); an integrator failure ends it with `error`.
+/// Either way the rows up to then are kept.
+SimulationResult simulate(const RobotModel& plant, const Controller& controller, const Vec2& q0, const Vec2& qd0,
+                          const SimulationOptions& options);
+
+}  // namespace scarasim
