@@ -22,7 +22,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(Boost REQUIRED COMPONENTS iostreams)
+find_package(Boost REQUIRED COMPONENTS iostreams filesystem system)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
@@ -41,14 +41,23 @@ add_library(scarasim_lib STATIC
   src/trajectory.cpp
   src/task.cpp
   src/planner.cpp
+  src/config_tree.cpp
+  src/task_file.cpp
+  src/output_files.cpp
+  src/workspace.cpp
+  src/plots.cpp
+  src/run.cpp
+  src/batch.cpp
+  src/compare.cpp
   src/cvode_integrator.cpp
   src/controller.cpp
   src/simulation.cpp
   src/cli.cpp
 )
 target_include_directories(scarasim_lib PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(scarasim_lib PUBLIC Eigen3::Eigen
-  PRIVATE SUNDIALS::cvode_shared CLI11::CLI11 yaml-cpp PkgConfig::INIH Boost::iostreams)
+find_package(Threads REQUIRED)
+target_link_libraries(scarasim_lib PUBLIC Eigen3::Eigen Threads::Threads
+  PRIVATE SUNDIALS::cvode_shared CLI11::CLI11 yaml-cpp PkgConfig::INIH Boost::iostreams Boost::filesystem Boost::system)
 set_target_properties(scarasim_lib PROPERTIES OUTPUT_NAME scarasim)
 
 add_executable(scarasim src/main.cpp)

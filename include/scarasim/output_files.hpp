@@ -1,0 +1,77 @@
+// Writing result files safely: to a temporary name in the same folder, renamed when complete.
+// CSV numbers in shortest round-trip form, so that identical runs give identical bytes.
+#pragma once
+
+#include <fstream>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+namespace scarasim {
+
+/// A file written under "<path>.tmp" and renamed to <path> by commit(); removed if never committed.
+class AtomicFile {
+public:
+    explicit AtomicFile(std::string path);
+    ~AtomicFile();
+    AtomicFile(const AtomicFile&) = delete;
+    AtomicFile& operator=(const AtomicFile&) = delete;
+
+    std::ostream& stream() { return out_; }
+    void commit();  ///< flushes, checks for write errors and renames; throws std::runtime_error
+    const std::string& path() const { return path_; }
+
+private:
+    std::string path_, temporary_;
+    std::ofstream out_;
+    bool committed_ = false;
+};
+
+/// CSV with a header line and rows of doubles.
+class CsvWriter {
+public:
+    CsvWriter(const std::string& path, const std::vector<std::string>& columns);
+    void row(const std::vector<double>& values);
+    void row(std::initializer_list<double> values);
+    void commit() { file_.commit(); }
+
+private:
+    AtomicFile file_;
+    size_t columns_;
+    std::string line_;
+};
+
+/// Minimal JSON writer: objects, arrays, strings (escaped), numbers (shortest form; non-finite as null).
+class JsonWriter {
+public:
+    explicit JsonWriter(std::ostream& out) : out_(out) {}
+    JsonWriter& begin_object(const std::string& key = {});
+    JsonWriter& end_object();
+    JsonWriter& begin_array(const std::string& key = {});
+    JsonWriter& end_array();
+    JsonWriter& value(const std::string& key, double v);
+    JsonWriter& value(const std::string& key, long v);
+    JsonWriter& value(const std::string& key, int v) { return value(key, static_cast<long>(v)); }
+    JsonWriter& value(const std::string& key, bool v);
+    JsonWriter& value(const std::string& key, const std::string& v);
+    JsonWriter& value(const std::string& key, const char* v) { return value(key, std::string(v)); }
+    JsonWriter& null(const std::string& key);
+    JsonWriter& numbers(const std::string& key, const std::vector<double>& v);
+
+private:
+    void prefix(const std::string& key);
+    static std::string quoted(const std::string& s);
+    std::ostream& out_;
+    std::vector<bool> first_{true};
+    int depth_ = 0;
+};
+
+struct CsvTable {
+    std::vector<std::string> columns;
+    std::vector<std::vector<double>> rows;
+};
+
+/// Reads a numeric CSV with a header line; throws InputError naming file and line on bad content.
+CsvTable read_csv(const std::string& path);
+
+}  // namespace scarasim
