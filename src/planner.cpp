@@ -177,6 +177,17 @@ std::vector<Path> cartesian_paths(const Task& task, const MotionSpec& m, const V
     }
 }
 
+std::string unreachable_target(const RobotModel& model, const Vec2& p, const IkSolution& ik) {
+    const std::string point = "point " + point_text(p);
+    if (ik.status == IkStatus::beyond_reach)
+        return point + " is outside the workspace (reach " + format_number(model.reach()) + " m)";
+    if (ik.status == IkStatus::inside_inner_hole)
+        return point + " is inside the inner hole of the workspace (radius " + format_number(model.inner_radius()) + " m)";
+    const IkSolution other = inverse_kinematics(model, p, ik.elbow == Elbow::righty ? Elbow::lefty : Elbow::righty);
+    return point + " cannot be reached " + to_string(ik.elbow) + ": " + ik.describe() +
+           (other.ok() ? std::string("; it can be reached ") + to_string(other.elbow) : std::string());
+}
+
 }  // namespace
 
 const char* to_string(ViolationKind kind) {
@@ -201,13 +212,11 @@ Vec2 resolve_start(const Task& task, const RobotModel& model) {
                                                         ") deg are outside the joint limits").what());
         return q;
     }
-    const Vec2 xy = task.start.xy.value_or(tip_position(model, Vec2(0.0, kPi / 2.0)));
+    if (!task.start.xy) return Vec2(0.0, kPi / 2.0);  // the contract's default start pose
+    const Vec2 xy = *task.start.xy;
     const Elbow elbow = task.start.elbow.value_or(Elbow::righty);
     const IkSolution s = inverse_kinematics(model, xy, elbow);
-    if (!s.ok())
-        throw TaskFailure(task.error("start.xy", "point " + point_text(xy) + " cannot be reached " + to_string(elbow) +
-                                                     ": " + s.describe() + " (reach " + format_number(model.inner_radius()) +
-                                                     " .. " + format_number(model.reach()) + " m)").what());
+    if (!s.ok()) throw TaskFailure(task.error("start.xy", unreachable_target(model, xy, s)).what());
     return s.q;
 }
 
@@ -231,9 +240,15 @@ Trajectory plan_motion(const Task& task, const RobotModel& model) {
             if (m.to.q) {
                 target = *m.to.q;
             } else {
-                // Unreachable targets go to the nearest pose; check_plan reports them.
-                target = inverse_kinematics(model, *m.to.xy, m.to.elbow.value_or(elbow_of(q))).q;
+                const Elbow elbow = m.to.elbow.value_or(elbow_of(q));
+                const IkSolution ik = inverse_kinematics(model, *m.to.xy, elbow);
+                if (!ik.ok()) throw TaskFailure(task.error(m.key + ".to", unreachable_target(model, *m.to.xy, ik)).what());
+                target = ik.q;
             }
+            if (!within_joint_limits(model, target))
+                throw TaskFailure(task.error(m.key + ".to", "joint angles (" + format_number(rad_to_deg(target[0])) + ", " +
+                                                                format_number(rad_to_deg(target[1])) +
+                                                                ") deg are outside the joint limits").what());
             const Vec2 dq = target - q;
             if (m.speed || m.accel)
                 throw task.error(m.key, "speed and accel are for Cartesian paths; a joint move takes its limits from "
@@ -281,6 +296,7 @@ std::vector<PlanRow> sample_plan(const Trajectory& trajectory, const RobotModel&
 std::string Violation::message() const {
     std::ostringstream out;
     out.precision(4);
+    if (!file.empty()) out << file << (line > 0 ? ":" + std::to_string(line) : std::string()) << ": ";
     out << where << ": ";
     const bool angular = kind == ViolationKind::joint_limit || kind == ViolationKind::velocity ||
                          kind == ViolationKind::acceleration;
@@ -291,25 +307,26 @@ std::string Violation::message() const {
     switch (kind) {
         case ViolationKind::unreachable:
             out << "point " << point_text(point) << " at t = " << time << " s is outside the workspace (reach "
-                << limit << " m)";
+                << limit << " m; " << samples << " samples outside, the farthest " << value << " m from the base)";
             break;
         case ViolationKind::elbow_change:
-            out << "the path needs an elbow change near " << point_text(point) << " at t = " << time
-                << " s (joint " << joint + 1 << " would pass its limit); split it with a joint move";
+            out << "the path needs an elbow change near " << point_text(point) << " at t = " << time << " s (joint "
+                << joint + 1 << " would pass its limit by " << rad_to_deg(value) << " deg); split it with a joint move";
             break;
         case ViolationKind::singularity:
             out << "the path passes through a singularity near " << point_text(point) << " at t = " << time
-                << " s (theta2 " << rad_to_deg(value) << " deg from the singular pose); use a joint move";
+                << " s (theta2 within " << rad_to_deg(value) << " deg of the singular pose); use a joint move";
             break;
         default:
             out << "joint " << joint + 1 << " " << to_string(kind) << ": " << (angular ? rad_to_deg(value) : value)
-                << " " << unit << " against " << (angular ? rad_to_deg(limit) : limit) << " " << unit << " at t = "
-                << time << " s (" << samples << " samples)";
+                << " " << unit << " against " << (angular ? rad_to_deg(limit) : limit) << " " << unit << " from t = "
+                << time << " s, worst at t = " << worst_time << " s (" << samples << " samples)";
     }
     return out.str();
 }
 
-PlanReport check_plan(const Trajectory& trajectory, const std::vector<PlanRow>& rows, const RobotModel& model) {
+PlanReport check_plan(const Trajectory& trajectory, const std::vector<PlanRow>& rows, const RobotModel& model,
+                      const std::string& file) {
     const RobotParameters& p = model.parameters();
     PlanReport report;
     report.duration = trajectory.duration();
@@ -319,7 +336,15 @@ PlanReport check_plan(const Trajectory& trajectory, const std::vector<PlanRow>& 
         const auto key = std::make_tuple(s.segment, static_cast<int>(kind), joint);
         auto it = found.find(key);
         if (it == found.end()) {
-            Violation v{kind, s.segment, "", 0, joint, s.t, value, limit, s.x, 0};
+            Violation v;
+            v.kind = kind;
+            v.segment = s.segment;
+            v.file = file;
+            v.joint = joint;
+            v.time = v.worst_time = s.t;
+            v.value = value;
+            v.limit = limit;
+            v.point = s.x;
             if (s.segment >= 0) {
                 const Segment& seg = trajectory.segments()[static_cast<size_t>(s.segment)];
                 v.where = seg.label();
@@ -333,7 +358,7 @@ PlanReport check_plan(const Trajectory& trajectory, const std::vector<PlanRow>& 
         ++v.samples;
         if (worse_if_larger ? value > v.value : value < v.value) {
             v.value = value;
-            v.point = s.x;
+            v.worst_time = s.t;
         }
     };
     Vec2 sum_tau2 = Vec2::Zero();
@@ -379,8 +404,10 @@ PlanReport check_plan(const Trajectory& trajectory, const std::vector<PlanRow>& 
     if (!rows.empty()) report.rms_tau = (sum_tau2 / static_cast<double>(rows.size())).cwiseSqrt();
     if (rows.empty()) report.min_abs_det_j = 0.0;
     for (auto& [key, v] : found) report.violations.push_back(v);
-    std::sort(report.violations.begin(), report.violations.end(),
-              [](const Violation& a, const Violation& b) { return std::tie(a.time, a.segment) < std::tie(b.time, b.segment); });
+    // Geometry first (it explains the rest), then in time order.
+    std::sort(report.violations.begin(), report.violations.end(), [](const Violation& a, const Violation& b) {
+        return std::make_tuple(static_cast<int>(a.kind), a.time, a.segment) < std::make_tuple(static_cast<int>(b.kind), b.time, b.segment);
+    });
     return report;
 }
 

@@ -274,21 +274,28 @@ struct Renderer {
     }
 
     void run() {
-        const fs::path log = dir / ".gnuplot.log";
+        // gnuplot reads a pipe line by line and slowly: the script goes into a file it loads.
+        const fs::path log = dir / ".gnuplot.log", script = dir / ".plots.gp";
         s << "set output\nprint 'scarasim: done'\n";
         {
+            std::ofstream file(script, std::ios::binary);
+            file << s.str();
+            if (!file) throw std::runtime_error("cannot write " + script.string());
+        }
+        {
             Gnuplot gp("gnuplot 2>" + sh_quote(log.string()));
-            gp << s.str();
+            gp << "load " << gp_quote(script.string()) << "\n";
             gp.flush();
         }  // waits for gnuplot to finish
+        std::error_code ec;
+        fs::remove(script, ec);
         std::ifstream in_log(log);
         std::string line, problems;
         bool done = false;
         while (std::getline(in_log, line)) {
             if (line == "scarasim: done") done = true;
-            else if (!line.empty() && line.find("warning") == std::string::npos) problems += line + "\n";
+            else if (!line.empty() && line.find("arning") == std::string::npos) problems += line + "\n";  // [Ww]arning
         }
-        std::error_code ec;
         fs::remove(log, ec);
         if (!done || !problems.empty()) {
             for (const auto& [tmp, final_path] : outputs) fs::remove(tmp, ec);

@@ -111,9 +111,9 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
             .value("steps", s.stats.steps)
             .value("rhs_evaluations", s.stats.rhs_evaluations)
             .value("jacobian_evaluations", s.stats.jacobian_evaluations)
-            .value("error_test_failures", s.stats.error_test_failures)
-            .value("max_e_xy", s.max_e_xy)
-            .numbers("max_joint_error", vec(s.max_joint_error));
+            .value("error_test_failures", s.stats.error_test_failures);
+        if (controller->has_reference()) j.value("max_e_xy", s.max_e_xy).numbers("max_joint_error", vec(s.max_joint_error));
+        else j.null("max_e_xy").null("max_joint_error");
         if (s.energy_drift) j.value("energy_drift", *s.energy_drift);
         else j.null("energy_drift");
         j.value("torque_saturated", s.saturated);
@@ -158,7 +158,7 @@ Planned plan_task(const Task& task, const RobotModel& model) {
     if (task.motion.empty()) return p;
     p.trajectory = plan_motion(task, model);
     p.rows = sample_plan(*p.trajectory, model, task.simulate.rate);
-    p.report = check_plan(*p.trajectory, p.rows, model);
+    p.report = check_plan(*p.trajectory, p.rows, model, task.file);
     return p;
 }
 
@@ -259,7 +259,8 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
             if (!options.quiet) {
                 log << "simulation: " << to_string(task.simulate.controller) << ", " << sim.rows.size() << " rows to t = "
                     << fmt(sim.rows.back().t) << " s, " << sim.stats.steps << " steps, " << sim.stats.rhs_evaluations
-                    << " rhs evaluations, max tip error " << fmt(sim.max_e_xy) << " m";
+                    << " rhs evaluations";
+                if (controller->has_reference()) log << ", max tip error " << fmt(sim.max_e_xy) << " m";
                 if (sim.energy_drift) log << ", energy drift " << fmt(*sim.energy_drift);
                 log << "\n";
             }

@@ -81,12 +81,14 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
         row.x = tip_position(plant, row.q);
         row.xd = jacobian(plant, row.q) * row.qd;
         row.energy = total_energy(plant, row.q, row.qd);
-        const TrajectorySample ref = controller.reference(t);
-        row.q_ref = ref.q;
-        row.x_ref = tip_position(plant, ref.q);
-        row.e_xy = (row.x - row.x_ref).norm();
-        result.max_e_xy = std::max(result.max_e_xy, row.e_xy);
-        result.max_joint_error = result.max_joint_error.cwiseMax((row.q - row.q_ref).cwiseAbs());
+        if (controller.has_reference()) {
+            const TrajectorySample ref = controller.reference(t);
+            row.q_ref = ref.q;
+            row.x_ref = tip_position(plant, ref.q);
+            row.e_xy = (row.x - row.x_ref).norm();
+            result.max_e_xy = std::max(result.max_e_xy, row.e_xy);
+            result.max_joint_error = result.max_joint_error.cwiseMax((row.q - row.q_ref).cwiseAbs());
+        }
         max_energy_error = std::max(max_energy_error, std::abs(row.energy - e0));
         max_kinetic = std::max(max_kinetic, kinetic_energy(plant, row.q, row.qd));
         result.rows.push_back(row);

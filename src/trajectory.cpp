@@ -9,9 +9,7 @@ double Segment::duration() const {
 }
 
 std::string Segment::label() const {
-    std::string out = "motion[" + std::to_string(index) + "] (" + type;
-    if (line > 0) out += ", line " + std::to_string(line);
-    return out + ")";
+    return "motion[" + std::to_string(index) + "] (" + type + ")";
 }
 
 Trajectory::Trajectory(const RobotModel& model, Vec2 start_q, std::vector<Segment> segments)

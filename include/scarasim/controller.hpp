@@ -25,6 +25,7 @@ public:
     /// The reference at t (the plan, or the rest pose) [rad], [rad/s], [rad/s^2].
     TrajectorySample reference(double t) const;
     ControllerKind kind() const { return kind_; }
+    bool has_reference() const { return reference_ != nullptr; }
 
 private:
     ControllerKind kind_;

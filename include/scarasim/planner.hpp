@@ -31,18 +31,21 @@ std::vector<PlanRow> sample_plan(const Trajectory& trajectory, const RobotModel&
 enum class ViolationKind { unreachable, elbow_change, singularity, joint_limit, velocity, acceleration, torque };
 const char* to_string(ViolationKind kind);
 
-/// The worst sample of one kind of violation in one segment (and one joint, where it applies).
+/// One kind of violation in one segment (and one joint, where it applies): its first and worst sample.
 struct Violation {
-    ViolationKind kind;
-    int segment;          ///< index into the trajectory's segments
-    std::string where;    ///< segment label, "motion[2] (line, line 14)"
+    ViolationKind kind = ViolationKind::unreachable;
+    int segment = -1;     ///< index into the trajectory's segments
+    std::string file;     ///< task file ("" unknown)
+    std::string where;    ///< segment label, "motion[2] (line)"
     int line = 0;         ///< line of the motion entry in the task file
     int joint = -1;       ///< 0 or 1; -1 where it is not about one joint
     double time = 0.0;    ///< first sample that violates [s]
-    double value = 0.0;   ///< worst value (SI) [rad], [rad/s], [rad/s^2], [N m]
+    Vec2 point = Vec2::Zero();  ///< tip position at `time` [m]
+    double value = 0.0;   ///< worst value (SI): [m] from the base, [rad], [rad/s], [rad/s^2], [N m]
+    double worst_time = 0.0;    ///< [s]
     double limit = 0.0;   ///< the limit it is held against (SI)
-    Vec2 point = Vec2::Zero();  ///< tip position of the worst sample [m]
     int samples = 0;      ///< how many samples violate
+    /// "task.yaml:14: motion[2] (line): point (0.71, 0.1) at t = 0.5 s is outside the workspace ..."
     std::string message() const;
 };
 
@@ -60,6 +63,7 @@ struct PlanReport {
 
 /// Checks every sample: reachable, elbow held, away from singularity (Cartesian segments), inside joint,
 /// velocity, acceleration and torque limits.
-PlanReport check_plan(const Trajectory& trajectory, const std::vector<PlanRow>& rows, const RobotModel& model);
+PlanReport check_plan(const Trajectory& trajectory, const std::vector<PlanRow>& rows, const RobotModel& model,
+                      const std::string& file = {});
 
 }  // namespace scarasim

@@ -27,8 +27,8 @@ struct SimRow {
     Vec2 tau = Vec2::Zero();  ///< applied torque after saturation [N m]
     Vec2 x = Vec2::Zero(), xd = Vec2::Zero();  ///< tip [m], [m/s]
     double energy = 0.0;      ///< T + U of the plant [J]
-    Vec2 q_ref = Vec2::Zero(), x_ref = Vec2::Zero();  ///< reference [rad], [m]
-    double e_xy = 0.0;        ///< |x - x_ref| [m]
+    Vec2 q_ref = Vec2::Zero(), x_ref = Vec2::Zero();  ///< reference [rad], [m] (with a planned reference)
+    double e_xy = 0.0;        ///< |x - x_ref| [m] (with a planned reference)
 };
 
 struct JointLimitEvent {
@@ -43,8 +43,8 @@ struct SimulationResult {
     IntegratorStats stats;
     std::optional<JointLimitEvent> limit_event;  ///< set when a joint limit stopped the run
     std::string error;                           ///< integrator failure, "" if none
-    double max_e_xy = 0.0;                       ///< [m]
-    Vec2 max_joint_error = Vec2::Zero();         ///< max |q - q_ref| [rad]
+    double max_e_xy = 0.0;                       ///< [m] (0 without a planned reference)
+    Vec2 max_joint_error = Vec2::Zero();         ///< max |q - q_ref| [rad] (0 without one)
     std::optional<double> energy_drift;          ///< max |E - E0| / max(|E0|, T_max) where no torque acts
     bool saturated = false;                      ///< torque saturation was active at an output time
     double wall_time = 0.0;                      ///< [s]

@@ -35,7 +35,7 @@ struct Segment {
 
     double duration() const;  ///< [s]
     double end_time() const { return start_time + duration(); }
-    std::string label() const;  ///< "motion[2] (line, line 14)"
+    std::string label() const;  ///< "motion[2] (line)"
 };
 
 struct TrajectorySample {
