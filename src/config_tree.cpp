@@ -84,6 +84,7 @@ struct LineReader {
     const std::string* text;
     size_t position = 0;
     int line = 0;
+    int section_line = 0;  ///< line of the latest [section] header
 };
 
 // inih's reader callback (fgets semantics) that counts lines, so every key knows its line.
@@ -95,8 +96,14 @@ char* read_line(char* buffer, int size, void* stream) {
     const size_t count = std::min(stop - r->position, static_cast<size_t>(size - 1));
     std::memcpy(buffer, r->text->data() + r->position, count);
     buffer[count] = '\0';
+    const bool line_start = r->position == 0 || (*r->text)[r->position - 1] == '\n';
     r->position += count;
     if (r->position == stop) ++r->line;
+    if (line_start) {
+        const char* p = buffer;
+        while (*p == ' ' || *p == '\t') ++p;
+        if (*p == '[') r->section_line = r->line + (r->position == stop ? 0 : 1);
+    }
     return buffer;
 }
 
@@ -174,7 +181,7 @@ int on_ini_entry(void* user, const char* section_c, const char* key_c, const cha
                 return nullptr;
             ConfigNode& node = into[std::stoi(digits)];
             node.kind = ConfigNode::Kind::map;
-            if (node.line == 0) node.line = line;
+            if (node.line == 0) node.line = st->reader.section_line;
             return &node;
         };
         ConfigNode* target = nullptr;
@@ -192,7 +199,7 @@ int on_ini_entry(void* user, const char* section_c, const char* key_c, const cha
         if (!path)
             throw InputError("[" + section + "]", "unknown section; expected robot, link1, link2, start, motion.N, "
                                                   "simulate, controller_model, controller_link1/2 or output",
-                             *st->file, line);
+                             *st->file, st->reader.section_line);
         ConfigNode* node = &st->root;
         for (size_t i = 0; i + 1 < path->size(); ++i) node = &node->entry((*path)[i], line);
         node->kind = ConfigNode::Kind::map;

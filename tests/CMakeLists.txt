@@ -5,6 +5,10 @@ add_executable(scarasim_tests
   test_robot_model.cpp
   test_kinematics.cpp
   test_dynamics.cpp
+  test_time_scaling.cpp
+  test_path.cpp
+  test_task_file.cpp
+  test_planner.cpp
   test_simulation.cpp
   test_cli.cpp
 )

@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "scarasim/error.hpp"
+#include "scarasim/task_file.hpp"
+
+namespace scarasim {
+namespace {
+
+const std::string kConfigs = std::string(SCARASIM_SOURCE_DIR) + "/configs/";
+
+TEST(TaskFile, DemoYamlReadsAsWritten) {
+    const Task t = load_task(kConfigs + "demo.yaml");
+    EXPECT_EQ(t.name, "demo");
+    EXPECT_EQ(t.robot.name, "irb910sc-0.55 (modified)");
+    EXPECT_NEAR(rad_to_deg((*t.robot.max_acceleration)[1]), 6000.0, 1e-9);
+    ASSERT_TRUE(t.start.xy.has_value());
+    EXPECT_EQ(t.start.elbow, Elbow::righty);
+    ASSERT_EQ(t.motion.size(), 3u);
+    EXPECT_EQ(t.motion[0].type, "joint");
+    EXPECT_EQ(t.motion[0].profile, ProfileKind::quintic);
+    EXPECT_EQ(*t.motion[0].to.xy, Vec2(0.40, 0.30));
+    EXPECT_EQ(t.motion[1].type, "line");
+    EXPECT_EQ(*t.motion[1].speed, 0.5);
+    EXPECT_EQ(t.simulate.controller, ControllerKind::computed_torque);
+    EXPECT_EQ(t.simulate.kp, Vec2(400, 400));
+    EXPECT_EQ(t.line_of("motion[1]"), 10);
+    EXPECT_EQ(t.line_of("motion[1].speed"), 10);
+    EXPECT_EQ(t.line_of("simulate.rtol"), 16);
+}
+
+TEST(TaskFile, IniTwinGivesTheSameTask) {
+    const Task y = load_task(kConfigs + "demo.yaml");
+    const Task i = load_task(kConfigs + "demo.ini");
+    EXPECT_EQ(i.name, y.name);
+    EXPECT_EQ(i.robot.q_min, y.robot.q_min);
+    EXPECT_EQ(*i.robot.max_acceleration, *y.robot.max_acceleration);
+    EXPECT_EQ(*i.robot.max_torque, *y.robot.max_torque);
+    EXPECT_EQ(*i.start.xy, *y.start.xy);
+    ASSERT_EQ(i.motion.size(), y.motion.size());
+    for (size_t k = 0; k < i.motion.size(); ++k) {
+        EXPECT_EQ(i.motion[k].type, y.motion[k].type);
+        EXPECT_EQ(i.motion[k].to.xy, y.motion[k].to.xy);
+        EXPECT_EQ(i.motion[k].to.elbow, y.motion[k].to.elbow);
+        EXPECT_EQ(i.motion[k].duration, y.motion[k].duration);
+        EXPECT_EQ(i.motion[k].speed, y.motion[k].speed);
+        EXPECT_EQ(i.motion[k].profile, y.motion[k].profile);
+    }
+    EXPECT_EQ(i.simulate.rtol, y.simulate.rtol);
+    EXPECT_EQ(i.simulate.kd, y.simulate.kd);
+    EXPECT_EQ(i.line_of("motion[1].speed"), 23);
+    EXPECT_EQ(i.line_of("motion[1]"), 20);  // the [motion.2] header
+}
+
+TEST(TaskFile, ContractIniFormReads) {
+    const Task t = parse_task(R"(name = contract
+[robot]
+preset = irb910sc-0.55
+gravity = 0, 0
+joint_limits = -140, 140, -150, 150     ; q1 min, q1 max, q2 min, q2 max
+max_velocity = 415, 659
+viscous = 0.1, 0.2
+coulomb = 0, 0
+payload = 1.5
+[link1]
+length = 0.30
+com = 0.15
+mass = 5.0
+inertia = 0.0375
+[link2]
+length = 0.25
+com = 0.125
+mass = 4.0
+inertia = 0.0208
+[start]
+q = 0, 90
+[motion.1]
+type = joint
+to_q = 10, 45
+duration = 1.0
+[simulate]
+controller = pd
+initial_q = 18, 18                      ; deg
+initial_qd = 0, 0                       ; deg/s
+[output]
+dir = out/x
+plots = false
+)", "c.ini", TaskFormat::ini);
+    EXPECT_EQ(t.robot.friction.viscous, Vec2(0.1, 0.2));
+    EXPECT_EQ(t.robot.payload, 1.5);
+    EXPECT_EQ(t.robot.links[1].inertia, 0.0208);
+    EXPECT_NEAR(rad_to_deg(t.robot.q_min[1]), -150.0, 1e-12);
+    EXPECT_NEAR(rad_to_deg((*t.motion[0].to.q)[1]), 45.0, 1e-12);
+    EXPECT_NEAR(rad_to_deg((*t.simulate.initial_q)[0]), 18.0, 1e-12);
+    EXPECT_EQ(t.simulate.controller, ControllerKind::pd);
+    EXPECT_EQ(*t.output.dir, "out/x");
+    EXPECT_FALSE(t.output.plots);
+}
+
+struct Bad {
+    const char* name;
+    TaskFormat format;
+    std::string text;
+    std::string key;      // expected in the message
+    int line;             // expected line (0: not checked)
+};
+
+class MalformedTask : public ::testing::TestWithParam<Bad> {};
+
+TEST_P(MalformedTask, IsRejectedNamingKeyAndLine) {
+    const Bad& b = GetParam();
+    try {
+        parse_task(b.text, b.format == TaskFormat::yaml ? "bad.yaml" : "bad.ini", b.format);
+        FAIL() << "accepted: " << b.text;
+    } catch (const InputError& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find(b.key), std::string::npos) << what;
+        if (b.line > 0) {
+            EXPECT_EQ(e.line(), b.line) << what;
+        }
+        EXPECT_EQ(what.rfind("bad.", 0), 0u) << what;  // starts with the file
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, MalformedTask,
+    ::testing::Values(
+        Bad{"UnknownTopKey", TaskFormat::yaml, "name: x\nsimulat: {rate: 10}\n", "simulat", 2},
+        Bad{"TypoInLink", TaskFormat::yaml, "robot:\n  links:\n    - {lenght: 0.3}\n    - {}\n", "robot.links[0].lenght", 3},
+        Bad{"WrongType", TaskFormat::yaml, "simulate: {rate: fast}\nmotion: []\n", "simulate.rate", 1},
+        Bad{"NaN", TaskFormat::yaml, "robot: {payload: .nan}\n", "robot.payload", 1},
+        Bad{"NaNText", TaskFormat::yaml, "robot: {payload: nan}\n", "robot.payload", 1},
+        Bad{"Infinity", TaskFormat::yaml, "robot:\n  gravity: [0, -inf]\n", "robot.gravity[1]", 2},
+        Bad{"NegativeMass", TaskFormat::yaml, "robot:\n  links:\n    - {mass: -1}\n    - {}\n", "robot.links[0].mass", 3},
+        Bad{"ComOutsideLink", TaskFormat::yaml, "robot:\n  links:\n    - {}\n    - {com: 0.3}\n", "robot.links[1].com", 4},
+        Bad{"LimitsReversed", TaskFormat::yaml, "robot: {joint_limits: [[10, -10], [-150, 150]]}\n", "robot.joint_limits[0]", 1},
+        Bad{"OneLink", TaskFormat::yaml, "robot:\n  links: [{length: 0.3}]\n", "robot.links", 2},
+        Bad{"UnknownPreset", TaskFormat::yaml, "robot: {preset: irb999}\n", "irb910sc-0.55", 1},
+        Bad{"MissingType", TaskFormat::yaml, "motion:\n  - {to: [0.3, 0.1]}\n", "motion[0].type", 2},
+        Bad{"BadType", TaskFormat::yaml, "motion:\n  - {type: spline}\n", "motion[0].type", 2},
+        Bad{"MissingTarget", TaskFormat::yaml, "motion:\n  - {type: line, speed: 1, accel: 1}\n", "motion[0].to", 2},
+        Bad{"KeyOfOtherType", TaskFormat::yaml, "motion:\n  - {type: line, to: [0.3, 0.1], radius: 2}\n", "motion[0].radius", 2},
+        Bad{"ThreeCoordinates", TaskFormat::yaml, "start: {xy: [0.3, 0.1, 0.0]}\nmotion: []\n", "start.xy", 1},
+        Bad{"BothQAndXy", TaskFormat::yaml, "start: {xy: [0.3, 0.1], q: [0, 0]}\n", "start", 1},
+        Bad{"NegativeDuration", TaskFormat::yaml, "motion:\n  - {type: dwell, duration: -1}\n", "motion[0].duration", 2},
+        Bad{"NoneWithoutDuration", TaskFormat::yaml, "simulate: {controller: none}\n", "simulate.duration", 1},
+        Bad{"BadBool", TaskFormat::yaml, "output: {plots: maybe}\nsimulate: {duration: 1}\n", "output.plots", 1},
+        Bad{"Empty", TaskFormat::yaml, "", "empty", 0},
+        Bad{"OnlyComment", TaskFormat::yaml, "# nothing\n", "empty", 0},
+        Bad{"NotAMap", TaskFormat::yaml, "- 1\n- 2\n", "expected a map", 1},
+        Bad{"YamlSyntax", TaskFormat::yaml, "robot: {payload: [1, 2}\n", "YAML syntax", 1},
+        Bad{"Binary", TaskFormat::yaml, std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10), "not a text file", 0},
+        Bad{"DuplicateKey", TaskFormat::yaml, "name: a\nname: b\n", "name", 2},
+        Bad{"NameWithSlash", TaskFormat::yaml, "name: ../x\nsimulate: {duration: 1}\n", "name", 1},
+        Bad{"IniUnknownKey", TaskFormat::ini, "[robot]\npaylod = 3\n", "robot.paylod", 2},
+        Bad{"IniUnknownSection", TaskFormat::ini, "[simulation]\nrate = 10\n", "[simulation]", 1},
+        Bad{"IniBadNumber", TaskFormat::ini, "[simulate]\nduration = 1\nrate = 1O0\n", "simulate.rate", 3},
+        Bad{"IniDuplicate", TaskFormat::ini, "[simulate]\nduration = 1\nduration = 2\n", "simulate.duration", 3},
+        Bad{"IniSyntax", TaskFormat::ini, "[simulate\nduration = 1\n", "INI syntax", 1},
+        Bad{"IniEmpty", TaskFormat::ini, "\n; nothing\n", "empty", 0},
+        Bad{"IniBinary", TaskFormat::ini, std::string("ab\0cd", 5), "not a text file", 0},
+        Bad{"IniLinkThree", TaskFormat::ini, "[link1]\nmass = 1\n[link3]\nmass = 2\n", "link3", 3}),
+    [](const ::testing::TestParamInfo<Bad>& info) { return std::string(info.param.name); });
+
+TEST(TaskFile, UnknownExtensionAndMissingFile) {
+    EXPECT_THROW(load_task("task.json"), InputError);
+    try {
+        load_task("/nonexistent/task.yaml");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("/nonexistent/task.yaml"), std::string::npos);
+    }
+}
+
+TEST(TaskFile, EveryConfigLoads) {
+    for (const char* name : {"demo.yaml", "demo.ini", "joint_move.yaml", "two_lines.yaml", "three_lines.yaml",
+                             "circle.yaml", "rectangle.yaml", "bezier.yaml", "unreachable.yaml", "free_swing.yaml",
+                             "pick_and_place.yaml"}) {
+        EXPECT_NO_THROW(load_task(kConfigs + name)) << name;
+    }
+}
+
+}  // namespace
+}  // namespace scarasim
