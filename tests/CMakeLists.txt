@@ -11,6 +11,7 @@ add_executable(scarasim_tests
   test_planner.cpp
   test_simulation.cpp
   test_cli.cpp
+  test_end_to_end.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_lib GTest::gtest_main)
 target_compile_definitions(scarasim_tests PRIVATE
