@@ -60,7 +60,8 @@ TEST_P(FreeSwing, SourceExampleMatchesRk4Reference) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothMethods, FreeSwing,
-                         ::testing::Values(CvodeIntegrator::Method::bdf, CvodeIntegrator::Method::adams));
+                         ::testing::Values(CvodeIntegrator::Method::bdf, CvodeIntegrator::Method::adams),
+                         [](const auto& info) { return info.param == CvodeIntegrator::Method::bdf ? "bdf" : "adams"; });
 
 // Adams, the method for this non-stiff problem (BDF at the same rtol drifts ~6e-8: it damps).
 TEST(Simulation, FreeSwingConservesEnergy) {
