@@ -3,6 +3,7 @@
 #include <gnuplot-iostream.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -29,6 +30,9 @@ std::string gp_quote(const std::string& s) {  // gnuplot single-quoted string
     for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
     return out + "'";
 }
+
+// A title with user text (task names with '_' or '^'), shown literally rather than as enhanced text.
+std::string gp_title(const std::string& s) { return gp_quote(s) + " noenhanced"; }
 
 std::string sh_quote(const std::string& s) {
     std::string out = "'";
@@ -88,13 +92,23 @@ std::string envelope_layers(bool legend) {
 
 void xy_frame(std::ostream& s, const RobotModel& model, const std::string& title) {
     const double r = model.reach() * 1.08;
-    s << "set title " << gp_quote(title) << "\nset size ratio -1\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
+    s << "set title " << gp_title(title) << "\nset size ratio -1\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
       << "set xrange [" << Num{-r} << ":" << Num{r} << "]\nset yrange [" << Num{-r} << ":" << Num{r} << "]\n"
       << "set key outside right top box opaque\nset grid\n";
 }
 
 void reset_frame(std::ostream& s) {
-    s << "unset title\nset size noratio\nset autoscale xy\nset key default\nset key inside top right box opaque\n";
+    s << "unset title\nset size noratio\nset autoscale xy\nset offsets 0, 0, 0, 0\nset key default\n"
+         "set key inside top right box opaque\n";
+}
+
+// gnuplot reports errors as '"file", line N: message' (warnings say so); it also prints notes such as
+// "100 frames in animation sequence" that are not errors.
+bool is_gnuplot_error(const std::string& line) {
+    if (line.find("arning") != std::string::npos) return false;
+    if (line.find("rror") != std::string::npos) return true;
+    const size_t at = line.find("line ");
+    return at != std::string::npos && at + 5 < line.size() && std::isdigit(static_cast<unsigned char>(line[at + 5]));
 }
 
 struct Renderer {
@@ -192,7 +206,7 @@ struct Renderer {
     void joints() {
         if (!in.plan_rows && !in.simulation) return;
         output("joints.png", "pngcairo size 1100,900 enhanced font 'sans,11'");
-        s << "set multiplot layout 2,1 title " << gp_quote(in.title + ": joint motion") << "\nset grid\nset xlabel 't [s]'\n";
+        s << "set multiplot layout 2,1 title " << gp_title(in.title + ": joint motion") << "\nset grid\nset xlabel 't [s]'\n";
         auto panel = [&](const char* ylabel, int c1, int c2, const char* what) {
             s << "set ylabel '" << ylabel << "'\nplot ";
             bool first = true;
@@ -218,7 +232,7 @@ struct Renderer {
     void torques() {
         if (!in.plan_rows && !in.simulation) return;
         output("torques.png", "pngcairo size 1100,700 enhanced font 'sans,11'");
-        s << "set title " << gp_quote(in.title + ": joint torques") << "\nset grid\nset xlabel 't [s]'\nset ylabel 'torque [N m]'\nplot ";
+        s << "set title " << gp_title(in.title + ": joint torques") << "\nset offsets 0, 0, graph 0.08, graph 0.08\nset grid\nset xlabel 't [s]'\nset ylabel 'torque [N m]'\nplot ";
         bool first = true;
         auto sep = [&] { s << (first ? "" : ", "); first = false; };
         if (in.simulation) {
@@ -244,7 +258,7 @@ struct Renderer {
     void error() {
         if (!in.simulation || !in.plan_rows) return;
         output("error.png", "pngcairo size 1100,800 enhanced font 'sans,11'");
-        s << "set multiplot layout 2,1 title " << gp_quote(in.title + ": tracking error (simulated - planned)")
+        s << "set multiplot layout 2,1 title " << gp_title(in.title + ": tracking error (simulated - planned)")
           << "\nset grid\nset xlabel 't [s]'\n"
           << "set ylabel 'tip error |e_{xy}| [mm]'\nplot $sim using 1:10 with lines lw 2 lc rgb '#cb181d' title '|e_{xy}|'\n"
           << "set ylabel 'joint error [deg]'\nplot $sim using 1:11 with lines lw 2 lc rgb '#cb181d' title 'q_1 - q_{1,ref}', "
@@ -264,7 +278,7 @@ struct Renderer {
         for (size_t k = 0; k < frames; ++k) {
             const SimRow& row = (*rows)[(rows->size() - 1) * k / std::max<size_t>(1, frames - 1)];
             const ArmPose pose = forward_kinematics(*in.model, row.q);
-            s << "set title " << gp_quote(in.title + "  t = " + std::to_string(row.t).substr(0, 5) + " s") << "\n"
+            s << "set title " << gp_title(in.title + "  t = " + std::to_string(row.t).substr(0, 5) + " s") << "\n"
               << "plot $bound_righty with lines lc rgb '#9ecae1', $bound_lefty with lines dt 2 lc rgb '#fdae6b'";
             if (in.plan_rows) s << ", $plan using 8:9 with lines dt 2 lc rgb '#08519c'";
             s << ", '-' with linespoints lw 4 pt 7 lc rgb '#404040'\n0 0\n" << Num{pose.elbow.x()} << ' '
@@ -294,7 +308,7 @@ struct Renderer {
         bool done = false;
         while (std::getline(in_log, line)) {
             if (line == "scarasim: done") done = true;
-            else if (!line.empty() && line.find("arning") == std::string::npos) problems += line + "\n";  // [Ww]arning
+            else if (is_gnuplot_error(line)) problems += line + "\n";
         }
         fs::remove(log, ec);
         if (!done || !problems.empty()) {

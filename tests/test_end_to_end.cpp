@@ -87,6 +87,12 @@ TEST_F(EndToEnd, DemoWritesEveryOutput) {
     EXPECT_EQ(sim.substr(0, sim.find('\n')), "t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,energy,q1_ref,q2_ref,x_ref,y_ref,e_xy");
 }
 
+TEST_F(EndToEnd, AnimateAddsAGif) {
+    const Result r = scarasim("run " + config("circle.yaml") + " --animate -q -o " + out("circle"));
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(slurp(dir / "circle" / "arm.gif").substr(0, 6), "GIF89a");
+}
+
 TEST_F(EndToEnd, YamlAndIniTwinsGiveByteIdenticalCsv) {
     ASSERT_EQ(scarasim("run " + config("demo.yaml") + " --no-plots -q -o " + out("y")).code, 0);
     ASSERT_EQ(scarasim("run " + config("demo.ini") + " --no-plots -q -o " + out("i")).code, 0);

@@ -83,6 +83,29 @@ TEST(Planner, PositionAndVelocityAreContinuousAtJunctions) {
     EXPECT_LT((p.trajectory.end_q() - deg_to_rad(Vec2(0, 90))).norm(), 1e-15);
 }
 
+TEST(Planner, AccelerationIsContinuousWhereTheProfilesPromiseIt) {
+    // Quintic joint moves and S-curve lines start and end with zero acceleration: qdd is continuous
+    // across their junctions (a trapezoid makes no such promise).
+    const Planned p = plan(R"(
+start: {xy: [0.40, 0.0], elbow: righty}
+motion:
+  - {type: joint, to: {xy: [0.40, 0.20]}, duration: 0.8, profile: quintic}
+  - {type: line, to: [0.25, 0.35], speed: 0.5, accel: 3.0, jerk: 60}
+  - {type: joint, to: {q: [0, 90]}, duration: 0.8}
+)");
+    const auto& segments = p.trajectory.segments();
+    ASSERT_EQ(segments.size(), 3u);
+    for (size_t k = 0; k + 1 < segments.size(); ++k) {
+        const TrajectorySample end = p.trajectory.sample_segment(k, segments[k].duration());
+        const TrajectorySample start = p.trajectory.sample_segment(k + 1, 0.0);
+        EXPECT_LT(end.qdd.norm(), 1e-9) << "junction " << k;
+        EXPECT_LT(start.qdd.norm(), 1e-9) << "junction " << k;
+        // and just inside each side it is small too (no jump hidden at the sample itself)
+        EXPECT_LT(p.trajectory.sample(segments[k].end_time() - 1e-6).qdd.norm(), 1e-2) << "junction " << k;
+        EXPECT_LT(p.trajectory.sample(segments[k].end_time() + 1e-6).qdd.norm(), 1e-2) << "junction " << k;
+    }
+}
+
 TEST(Planner, LineStaysOnItsLineAndArcOnItsCircle) {
     const Planned p = plan(kFourSegments);
     const Vec2 a(0.40, 0.30), b(0.20, 0.40), n = Vec2(-(b - a).y(), (b - a).x()).normalized();
