@@ -1,11 +1,13 @@
 #include "scarasim/dynamics.hpp"
 
+#include "scarasim/trig.hpp"
+
 #include <cmath>
 
 namespace scarasim {
 
 Mat2 mass_matrix(const RobotModel& model, const Vec2& q) {
-    const double cc = model.inertia_c() * std::cos(q[1]);
+    const double cc = model.inertia_c() * sin_cos(q[1]).c;
     Mat2 m;
     m << model.inertia_a() + 2.0 * cc, model.inertia_d() + cc,  //
         model.inertia_d() + cc, model.inertia_d();
@@ -13,7 +15,7 @@ Mat2 mass_matrix(const RobotModel& model, const Vec2& q) {
 }
 
 Mat2 coriolis_matrix(const RobotModel& model, const Vec2& q, const Vec2& qd) {
-    const double h = model.inertia_c() * std::sin(q[1]);
+    const double h = model.inertia_c() * sin_cos(q[1]).s;
     Mat2 c;
     c << -h * qd[1], -h * (qd[0] + qd[1]),  //
         h * qd[0], 0.0;
@@ -21,7 +23,7 @@ Mat2 coriolis_matrix(const RobotModel& model, const Vec2& q, const Vec2& qd) {
 }
 
 Vec2 coriolis_vector(const RobotModel& model, const Vec2& q, const Vec2& qd) {
-    const double h = model.inertia_c() * std::sin(q[1]);
+    const double h = model.inertia_c() * sin_cos(q[1]).s;
     return Vec2(-h * qd[1] * (2.0 * qd[0] + qd[1]), h * qd[0] * qd[0]);
 }
 
@@ -30,8 +32,8 @@ Vec2 gravity_torque(const RobotModel& model, const Vec2& q) {
     if (g.isZero(0.0)) return Vec2::Zero();
     const double m1 = model.link(0).mass, lg1 = model.link(0).com;
     const CompositeLink& l2 = model.link2_with_payload();
-    const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
-    const double s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+    const auto [s1, c1] = sin_cos(q[0]);
+    const auto [s12, c12] = sin_cos(q[0] + q[1]);
     // -J_com^T g for each body; the columns of J_com are d p_com / dq_i.
     const double tau2 = -l2.mass * l2.com * (-s12 * g.x() + c12 * g.y());
     const double tau1 = -m1 * lg1 * (-s1 * g.x() + c1 * g.y()) -

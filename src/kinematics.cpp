@@ -1,5 +1,7 @@
 #include "scarasim/kinematics.hpp"
 
+#include "scarasim/trig.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -7,10 +9,10 @@
 namespace scarasim {
 
 ArmPose forward_kinematics(const RobotModel& model, const Vec2& q) {
-    const double q12 = q[0] + q[1];
+    const SinCos a = sin_cos(q[0]), b = sin_cos(q[0] + q[1]);
     ArmPose pose;
-    pose.elbow = model.l1() * Vec2(std::cos(q[0]), std::sin(q[0]));
-    pose.tip = pose.elbow + model.l2() * Vec2(std::cos(q12), std::sin(q12));
+    pose.elbow = model.l1() * Vec2(a.c, a.s);
+    pose.tip = pose.elbow + model.l2() * Vec2(b.c, b.s);
     return pose;
 }
 
@@ -90,16 +92,17 @@ void classify_limits(const RobotModel& model, IkSolution& s) {
 
 namespace {
 
-// The elbow-independent part of the closed form: gamma = atan2(y, x), cos q2, and for a reachable
-// point |q2| and beta = atan2(L2 |sin q2|, L1 + L2 cos q2).
+// The elbow-independent part of the closed form: gamma = atan2(y, x), cos q2 and, for a reachable point,
+// |q2| = acos(cos q2) and k = (L1 + L2 cos q2, L2 |sin q2|), the elbow-to-tip offset in link 1's frame.
 struct IkGeometry {
     IkStatus reach;
-    double gamma, abs_q2, beta;
+    Vec2 p;
+    double abs_q2, k1, k2;
 };
 
 IkGeometry solve_geometry(const RobotModel& model, const Vec2& p) {
     const double l1 = model.l1(), l2 = model.l2();
-    IkGeometry g{IkStatus::ok, std::atan2(p.y(), p.x()), 0.0, 0.0};
+    IkGeometry g{IkStatus::ok, p, 0.0, 0.0, 0.0};
     const double cos_q2 = (p.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
     if (cos_q2 > 1.0 + kBoundaryTolerance) {
         g.reach = IkStatus::beyond_reach;
@@ -107,9 +110,9 @@ IkGeometry solve_geometry(const RobotModel& model, const Vec2& p) {
         g.reach = IkStatus::inside_inner_hole;
     } else {
         const double c2 = std::clamp(cos_q2, -1.0, 1.0);
-        const double s2 = std::sqrt((1.0 - c2) * (1.0 + c2));
-        g.abs_q2 = std::atan2(s2, c2);
-        g.beta = std::atan2(l2 * s2, l1 + l2 * c2);
+        g.abs_q2 = std::acos(c2);
+        g.k1 = l1 + l2 * c2;
+        g.k2 = l2 * std::sqrt((1.0 - c2) * (1.0 + c2));
     }
     return g;
 }
@@ -119,12 +122,14 @@ IkSolution solution_for(const RobotModel& model, const IkGeometry& g, Elbow elbo
     IkSolution s;
     s.elbow = elbow;
     s.status = g.reach;
-    double q1 = g.gamma - sign * g.beta, q2 = sign * g.abs_q2;
+    const double x = g.p.x(), y = g.p.y();
+    // q1 = atan2(y, x) - atan2(+-k2, k1), as one atan2 of p rotated back by the offset angle.
+    double q1 = std::atan2(g.k1 * y - sign * g.k2 * x, g.k1 * x + sign * g.k2 * y), q2 = sign * g.abs_q2;
     if (g.reach == IkStatus::beyond_reach) {
-        q1 = g.gamma;  // stretched towards the point
+        q1 = std::atan2(y, x);  // stretched towards the point
         q2 = 0.0;
     } else if (g.reach == IkStatus::inside_inner_hole) {
-        q1 = model.l1() >= model.l2() ? g.gamma : g.gamma + kPi;  // folded towards the point
+        q1 = std::atan2(y, x) + (model.l1() >= model.l2() ? 0.0 : kPi);  // folded towards the point
         q2 = sign * kPi;
     }
     s.q = Vec2(fit_turn(q1, model.q_min()[0], model.q_max()[0]), q2);
@@ -181,8 +186,8 @@ NumericalIkResult inverse_kinematics_numerical(const RobotModel& model, const Ve
 
 Mat2 jacobian(const RobotModel& model, const Vec2& q) {
     const double l1 = model.l1(), l2 = model.l2();
-    const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
-    const double s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+    const auto [s1, c1] = sin_cos(q[0]);
+    const auto [s12, c12] = sin_cos(q[0] + q[1]);
     Mat2 j;
     j << -l1 * s1 - l2 * s12, -l2 * s12,  //
         l1 * c1 + l2 * c12, l2 * c12;
@@ -191,8 +196,8 @@ Mat2 jacobian(const RobotModel& model, const Vec2& q) {
 
 Mat2 jacobian_derivative(const RobotModel& model, const Vec2& q, const Vec2& qd) {
     const double l1 = model.l1(), l2 = model.l2();
-    const double s1 = std::sin(q[0]), c1 = std::cos(q[0]);
-    const double s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+    const auto [s1, c1] = sin_cos(q[0]);
+    const auto [s12, c12] = sin_cos(q[0] + q[1]);
     const double w1 = qd[0], w12 = qd[0] + qd[1];
     Mat2 jd;
     jd << -l1 * c1 * w1 - l2 * c12 * w12, -l2 * c12 * w12,  //
@@ -201,7 +206,7 @@ Mat2 jacobian_derivative(const RobotModel& model, const Vec2& q, const Vec2& qd)
 }
 
 double jacobian_determinant(const RobotModel& model, const Vec2& q) {
-    return model.l1() * model.l2() * std::sin(q[1]);
+    return model.l1() * model.l2() * sin_cos(q[1]).s;
 }
 
 double manipulability(const RobotModel& model, const Vec2& q) {

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 add_executable(scarasim_tests
   test_robot_model.cpp
+  test_trig.cpp
   test_kinematics.cpp
   test_dynamics.cpp
   test_time_scaling.cpp

@@ -7,5 +7,5 @@ robot:
 start: {xy: [0.25, -0.05], elbow: righty}
 motion:
   - {type: rectangle, size: [0.20, 0.12], rotation: 15, corner_radius: 0.02, speed: 0.5, accel: 3.0}
-simulate: {controller: feedforward, rate: 100}
+simulate: {controller: feedforward, rate: 100, rtol: 1.0e-10, atol: 1.0e-12}
 output: {plots: false}

@@ -1,0 +1,48 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+
+#include "scarasim/trig.hpp"
+#include "test_support.hpp"
+
+namespace scarasim {
+namespace {
+
+int64_t ulp_distance(double a, double b) {
+    if (a == b) return 0;
+    int64_t x, y;
+    std::memcpy(&x, &a, sizeof x);
+    std::memcpy(&y, &b, sizeof y);
+    if ((x < 0) != (y < 0)) return std::numeric_limits<int64_t>::max();
+    return x > y ? x - y : y - x;
+}
+
+TEST(Trig, SinCosWithinOneUlpOfTheLibrary) {
+    test::Sampler sampler(99);
+    for (double range : {1.0, 4.0, 40.0, 9.9e4}) {
+        for (int i = 0; i < 200000; ++i) {
+            const double x = sampler.uniform(-range, range);
+            const SinCos v = sin_cos(x);
+            ASSERT_LE(ulp_distance(v.s, std::sin(x)), 1) << "x = " << x;
+            ASSERT_LE(ulp_distance(v.c, std::cos(x)), 1) << "x = " << x;
+        }
+    }
+}
+
+TEST(Trig, QuadrantBoundariesAndFallback) {
+    for (int k = -8; k <= 8; ++k) {
+        const double x = k * kPi / 4.0;
+        EXPECT_NEAR(sin_cos(x).s, std::sin(x), 1e-16) << k;
+        EXPECT_NEAR(sin_cos(x).c, std::cos(x), 1e-16) << k;
+        for (double dx : {-1e-12, 1e-12}) EXPECT_LE(ulp_distance(sin_cos(x + dx).s, std::sin(x + dx)), 1) << k;
+    }
+    EXPECT_EQ(sin_cos(1e7).s, std::sin(1e7));
+    EXPECT_TRUE(std::isnan(sin_cos(std::numeric_limits<double>::quiet_NaN()).s));
+    EXPECT_TRUE(std::isnan(sin_cos(std::numeric_limits<double>::infinity()).c));
+}
+
+}  // namespace
+}  // namespace scarasim
