@@ -1,6 +1,6 @@
 // Sine and cosine of one angle together, inline and branch-light, for the kinematics and dynamics
 // kernels (glibc's sincos is an out-of-line call of ~10 ns; this is a few ns and vectorises).
-// Accuracy: within 1 ulp of the correctly rounded result for |x| < 1e5 (tested against std::sin/cos);
+// Accuracy against std::sin/cos (tested): within 1 ulp for |x| <= 40, 2 ulp for |x| < 1e5;
 // larger or non-finite arguments fall back to std::sin/std::cos.
 #pragma once
 
