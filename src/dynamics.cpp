@@ -28,8 +28,8 @@ Vec2 coriolis_vector(const RobotModel& model, const Vec2& q, const Vec2& qd) {
 }
 
 Vec2 gravity_torque(const RobotModel& model, const Vec2& q) {
+    if (model.gravity_free()) return Vec2::Zero();
     const Vec2& g = model.gravity();
-    if (g.isZero(0.0)) return Vec2::Zero();
     const double m1 = model.link(0).mass, lg1 = model.link(0).com;
     const CompositeLink& l2 = model.link2_with_payload();
     const auto [s1, c1] = sin_cos(q[0]);
@@ -43,23 +43,42 @@ Vec2 gravity_torque(const RobotModel& model, const Vec2& q) {
 
 Vec2 friction_torque(const RobotModel& model, const Vec2& qd) {
     const Friction& f = model.friction();
+    if (model.frictionless()) return Vec2::Zero();
     Vec2 tau = f.viscous.cwiseProduct(qd);
     for (int j = 0; j < 2; ++j)
         if (f.coulomb[j] != 0.0) tau[j] += f.coulomb[j] * std::tanh(qd[j] / f.coulomb_smoothing);
     return tau;
 }
 
+namespace {
+
+// M(q) and b(q, qd) from one sine and cosine of q2 (the kernels share it).
+struct InertialTerms {
+    double m11, m12, m22;  ///< [kg m^2]
+    Vec2 b;                ///< [N m]
+};
+
+InertialTerms inertial_terms(const RobotModel& model, double q2, const Vec2& qd) {
+    const SinCos t = sin_cos(q2);
+    const double cc = model.inertia_c() * t.c, h = model.inertia_c() * t.s;
+    return {model.inertia_a() + 2.0 * cc, model.inertia_d() + cc, model.inertia_d(),
+            Vec2(-h * qd[1] * (2.0 * qd[0] + qd[1]), h * qd[0] * qd[0])};
+}
+
+}  // namespace
+
 Vec2 inverse_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
-    return mass_matrix(model, q) * qdd + coriolis_vector(model, q, qd) + gravity_torque(model, q) +
+    const InertialTerms m = inertial_terms(model, q[1], qd);
+    return Vec2(m.m11 * qdd[0] + m.m12 * qdd[1], m.m12 * qdd[0] + m.m22 * qdd[1]) + m.b + gravity_torque(model, q) +
            friction_torque(model, qd);
 }
 
 Vec2 forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& tau) {
-    const Mat2 m = mass_matrix(model, q);
-    const Vec2 r = tau - coriolis_vector(model, q, qd) - gravity_torque(model, q) - friction_torque(model, qd);
+    const InertialTerms m = inertial_terms(model, q[1], qd);
+    const Vec2 r = tau - m.b - gravity_torque(model, q) - friction_torque(model, qd);
     // M is symmetric positive definite; its 2x2 inverse is the adjugate over the determinant.
-    const double det = m(0, 0) * m(1, 1) - m(0, 1) * m(0, 1);
-    return Vec2(m(1, 1) * r[0] - m(0, 1) * r[1], m(0, 0) * r[1] - m(0, 1) * r[0]) / det;
+    const double inv_det = 1.0 / (m.m11 * m.m22 - m.m12 * m.m12);
+    return Vec2(m.m22 * r[0] - m.m12 * r[1], m.m11 * r[1] - m.m12 * r[0]) * inv_det;
 }
 
 double kinetic_energy(const RobotModel& model, const Vec2& q, const Vec2& qd) {

@@ -124,7 +124,7 @@ IkSolution solution_for(const RobotModel& model, const IkGeometry& g, Elbow elbo
     s.status = g.reach;
     const double x = g.p.x(), y = g.p.y();
     // q1 = atan2(y, x) - atan2(+-k2, k1), as one atan2 of p rotated back by the offset angle.
-    double q1 = std::atan2(g.k1 * y - sign * g.k2 * x, g.k1 * x + sign * g.k2 * y), q2 = sign * g.abs_q2;
+    double q1 = fast_atan2(g.k1 * y - sign * g.k2 * x, g.k1 * x + sign * g.k2 * y), q2 = sign * g.abs_q2;
     if (g.reach == IkStatus::beyond_reach) {
         q1 = std::atan2(y, x);  // stretched towards the point
         q2 = 0.0;

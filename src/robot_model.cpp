@@ -83,6 +83,8 @@ RobotModel::RobotModel(const RobotParameters& parameters) : p_(validated(paramet
     a_ = l1.inertia + i2 + l1.mass * l1.com * l1.com + m2 * (l1.length * l1.length + lg2 * lg2);
     c_ = m2 * l1.length * lg2;
     d_ = i2 + m2 * lg2 * lg2;
+    frictionless_ = p_.friction.viscous.isZero(0.0) && p_.friction.coulomb.isZero(0.0);
+    gravity_free_ = p_.gravity.isZero(0.0);
 }
 
 }  // namespace scarasim

@@ -45,5 +45,22 @@ TEST(Trig, QuadrantBoundariesAndFallback) {
     EXPECT_TRUE(std::isnan(sin_cos(std::numeric_limits<double>::infinity()).c));
 }
 
+TEST(Trig, FastAtan2WithinThreeUlpOfTheLibrary) {
+    test::Sampler sampler(5);
+    int64_t worst = 0;
+    for (int i = 0; i < 1000000; ++i) {
+        const double scale = i % 3 == 0 ? 1e3 : (i % 3 == 1 ? 1e-3 : 1.0);
+        const double x = sampler.uniform(-1.0, 1.0) * scale, y = sampler.uniform(-1.0, 1.0);
+        const int64_t u = ulp_distance(fast_atan2(y, x), std::atan2(y, x));
+        worst = std::max(worst, u);
+        ASSERT_LE(u, 3) << "y = " << y << " x = " << x;
+    }
+    EXPECT_GE(worst, 1);  // it is an approximation, and the check can see that
+    for (double y : {0.0, -0.0, 1.0, -1.0})
+        for (double x : {0.0, -0.0, 1.0, -1.0}) EXPECT_EQ(fast_atan2(y, x), std::atan2(y, x)) << y << " " << x;
+    EXPECT_LE(ulp_distance(fast_atan2(1.0, std::sqrt(3.0)), std::atan2(1.0, std::sqrt(3.0))), 1);
+    EXPECT_EQ(fast_atan2(1.0, 1.0), std::atan2(1.0, 1.0));
+}
+
 }  // namespace
 }  // namespace scarasim

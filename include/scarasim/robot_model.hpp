@@ -70,6 +70,8 @@ public:
     const Vec2& q_min() const { return p_.q_min; }             ///< [rad]
     const Vec2& q_max() const { return p_.q_max; }             ///< [rad]
     const Friction& friction() const { return p_.friction; }
+    bool frictionless() const { return frictionless_; }
+    bool gravity_free() const { return gravity_free_; }
     const CompositeLink& link2_with_payload() const { return link2_; }
 
     double inertia_a() const { return a_; }  ///< [kg m^2], see class comment
@@ -80,6 +82,7 @@ private:
     RobotParameters p_;
     CompositeLink link2_;
     double a_, c_, d_;
+    bool frictionless_, gravity_free_;
 };
 
 }  // namespace scarasim

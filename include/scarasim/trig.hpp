@@ -1,5 +1,5 @@
-// Sine and cosine of one angle together, inline and branch-light, for the kinematics and dynamics
-// kernels (glibc's sincos is an out-of-line call of ~10 ns; this is a few ns and vectorises).
+// Sine and cosine of one angle together, and atan2, inline and branch-light, for the kinematics and
+// dynamics kernels (glibc's sincos and atan2 are out-of-line calls of ~10 ns each).
 // Accuracy against std::sin/cos (tested): within 1 ulp for |x| <= 40, 2 ulp for |x| < 1e5;
 // larger or non-finite arguments fall back to std::sin/std::cos.
 #pragma once
@@ -39,6 +39,40 @@ inline SinCos sin_cos(double x) {
         case 2: return {-s, -c};
         default: return {-c, s};
     }
+}
+
+/// atan2(y, x) in (-pi, pi]: a = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; for a > tan(pi/12) the
+/// identity atan a = pi/6 + atan((sqrt3 a - 1) / (sqrt3 + a)) brings the argument to
+/// |t| <= tan(pi/12) = 0.268, where the Taylor series to t^27 is below 1e-18; then the octant.
+/// Within 3 ulp of std::atan2 (tested; the rounding of the quotient a dominates); zero, tiny and
+/// non-finite arguments go to std::atan2.
+inline double fast_atan2(double y, double x) {
+    const double ax = std::abs(x), ay = std::abs(y);
+    const bool swap = ay > ax;
+    const double num = swap ? ax : ay, den = swap ? ay : ax;
+    if (!(den > 0.0) || !(den < 1e300) || num < 1e-300) return std::atan2(y, x);
+    // Constants as hi + lo pairs (lo: the rounding error of hi) so that the reduction and the octant
+    // shifts add no error of their own.
+    constexpr double sqrt3 = 1.7320508075688772, sqrt3_lo = 1.0035084221806903e-16, tan_pi_12 = 0.2679491924311227;
+    constexpr double pi = 3.141592653589793, pi_lo = 1.2246467991473532e-16;
+    constexpr double pi_2 = 1.5707963267948966, pi_2_lo = 6.123233995736766e-17;
+    constexpr double pi_6 = 0.5235987755982989, pi_6_lo = -5.360408832255455e-17;
+    const bool big = num > tan_pi_12 * den;
+    const double t = big ? ((sqrt3 * num - den) + sqrt3_lo * num) / (sqrt3 * den + num) : num / den;
+    const double t2 = t * t, t4 = t2 * t2;
+    // atan t = t (1 - t^2/3 + t^4/5 - ...), coefficient pairs grouped (Estrin) to shorten the chain.
+    const double p0 = 1.0 - t2 * (1.0 / 3), p1 = 1.0 / 5 - t2 * (1.0 / 7), p2 = 1.0 / 9 - t2 * (1.0 / 11);
+    const double p3 = 1.0 / 13 - t2 * (1.0 / 15), p4 = 1.0 / 17 - t2 * (1.0 / 19), p5 = 1.0 / 21 - t2 * (1.0 / 23);
+    const double p6 = 1.0 / 25 - t2 * (1.0 / 27);
+    const double t8 = t4 * t4;
+    const double q0 = p0 + t4 * p1, q1 = p2 + t4 * p3, q2 = p4 + t4 * p5;
+    const double poly = q0 + t8 * (q1 + t8 * (q2 + t8 * p6));
+    // r = offset + t + t (poly - 1): the small correction is added last.
+    const double tail = t * (poly - 1.0);
+    double r = big ? pi_6 + (t + (tail + pi_6_lo)) : t + tail;
+    if (swap) r = pi_2 - r + pi_2_lo;
+    if (x < 0.0) r = pi - r + pi_lo;
+    return std::copysign(r, y);
 }
 
 }  // namespace scarasim
