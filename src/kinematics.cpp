@@ -9,7 +9,7 @@
 namespace scarasim {
 
 ArmPose forward_kinematics(const RobotModel& model, const Vec2& q) {
-    const SinCos a = sin_cos(q[0]), b = sin_cos(q[0] + q[1]);
+    const auto [a, b] = sin_cos2(q[0], q[0] + q[1]);
     ArmPose pose;
     pose.elbow = model.l1() * Vec2(a.c, a.s);
     pose.tip = pose.elbow + model.l2() * Vec2(b.c, b.s);
@@ -186,8 +186,8 @@ NumericalIkResult inverse_kinematics_numerical(const RobotModel& model, const Ve
 
 Mat2 jacobian(const RobotModel& model, const Vec2& q) {
     const double l1 = model.l1(), l2 = model.l2();
-    const auto [s1, c1] = sin_cos(q[0]);
-    const auto [s12, c12] = sin_cos(q[0] + q[1]);
+    const SinCos2 t = sin_cos2(q[0], q[0] + q[1]);
+    const double s1 = t.a.s, c1 = t.a.c, s12 = t.b.s, c12 = t.b.c;
     Mat2 j;
     j << -l1 * s1 - l2 * s12, -l2 * s12,  //
         l1 * c1 + l2 * c12, l2 * c12;
@@ -196,8 +196,8 @@ Mat2 jacobian(const RobotModel& model, const Vec2& q) {
 
 Mat2 jacobian_derivative(const RobotModel& model, const Vec2& q, const Vec2& qd) {
     const double l1 = model.l1(), l2 = model.l2();
-    const auto [s1, c1] = sin_cos(q[0]);
-    const auto [s12, c12] = sin_cos(q[0] + q[1]);
+    const SinCos2 t = sin_cos2(q[0], q[0] + q[1]);
+    const double s1 = t.a.s, c1 = t.a.c, s12 = t.b.s, c12 = t.b.c;
     const double w1 = qd[0], w12 = qd[0] + qd[1];
     Mat2 jd;
     jd << -l1 * c1 * w1 - l2 * c12 * w12, -l2 * c12 * w12,  //

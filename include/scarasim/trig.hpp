@@ -6,6 +6,12 @@
 
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+
+#include <initializer_list>
+#endif
+
 namespace scarasim {
 
 struct SinCos {
@@ -25,20 +31,70 @@ inline SinCos sin_cos(double x) {
     constexpr double round_magic = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
     const double k = (x * two_over_pi + round_magic) - round_magic;
     const double r = ((x - k * pio2_hi) - k * pio2_mid) - k * pio2_lo;
-    const double r2 = r * r;
+    const double z = r * r;
     // 1/n! for the odd (sin) and even (cos) terms.
-    const double s = r + r * r2 * (-1.0 / 6 + r2 * (1.0 / 120 + r2 * (-1.0 / 5040 + r2 * (1.0 / 362880 +
-                     r2 * (-1.0 / 39916800 + r2 * (1.0 / 6227020800 + r2 * (-1.0 / 1307674368000 +
-                     r2 * (1.0 / 355687428096000))))))));
-    const double c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24 + r2 * (-1.0 / 720 + r2 * (1.0 / 40320 +
-                     r2 * (-1.0 / 3628800 + r2 * (1.0 / 479001600 + r2 * (-1.0 / 87178291200 +
-                     r2 * (1.0 / 20922789888000 + r2 * (-1.0 / 6402373705728000)))))))));
+    const double s = r + r * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 +
+                     z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 +
+                     z * (1.0 / 355687428096000))))))));
+    const double c = 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 +
+                     z * (-1.0 / 3628800 + z * (1.0 / 479001600 + z * (-1.0 / 87178291200 +
+                     z * (1.0 / 20922789888000 + z * (-1.0 / 6402373705728000)))))))));
     switch (static_cast<long>(k) & 3) {
         case 0: return {s, c};
         case 1: return {c, -s};
         case 2: return {-s, -c};
         default: return {-c, s};
     }
+}
+
+/// sin and cos of two angles at once: the same computation as sin_cos, on both SSE2 lanes where the
+/// target has them (every x86-64), else one after the other. Bitwise equal to two sin_cos calls.
+struct SinCos2 {
+    SinCos a, b;
+};
+
+inline SinCos2 sin_cos2(double a, double b) {
+#if defined(__SSE2__)
+    if (!(std::abs(a) < 1.0e5) || !(std::abs(b) < 1.0e5)) return {sin_cos(a), sin_cos(b)};
+    const __m128d x = _mm_set_pd(b, a);
+    const __m128d magic = _mm_set1_pd(6755399441055744.0);
+    const __m128d k = _mm_sub_pd(_mm_add_pd(_mm_mul_pd(x, _mm_set1_pd(0.6366197723675814)), magic), magic);
+    __m128d r = _mm_sub_pd(x, _mm_mul_pd(k, _mm_set1_pd(1.5707963267341256)));
+    r = _mm_sub_pd(r, _mm_mul_pd(k, _mm_set1_pd(6.077100506303966e-11)));
+    r = _mm_sub_pd(r, _mm_mul_pd(k, _mm_set1_pd(2.0222662487959506e-21)));
+    const __m128d z = _mm_mul_pd(r, r);
+    auto madd = [](__m128d acc, __m128d zz, double coefficient) {  // coefficient + zz * acc
+        return _mm_add_pd(_mm_set1_pd(coefficient), _mm_mul_pd(zz, acc));
+    };
+    __m128d sp = _mm_set1_pd(1.0 / 355687428096000);
+    for (double coefficient : {-1.0 / 1307674368000, 1.0 / 6227020800, -1.0 / 39916800, 1.0 / 362880,
+                               -1.0 / 5040, 1.0 / 120, -1.0 / 6})
+        sp = madd(sp, z, coefficient);
+    __m128d cp = _mm_set1_pd(-1.0 / 6402373705728000);
+    for (double coefficient : {1.0 / 20922789888000, -1.0 / 87178291200, 1.0 / 479001600, -1.0 / 3628800,
+                               1.0 / 40320, -1.0 / 720, 1.0 / 24, -0.5})
+        cp = madd(cp, z, coefficient);
+    const __m128d s = _mm_add_pd(r, _mm_mul_pd(_mm_mul_pd(r, z), sp));
+    const __m128d c = _mm_add_pd(_mm_set1_pd(1.0), _mm_mul_pd(z, cp));
+    // Quadrant k mod 4 per lane as 64-bit masks: odd quadrants swap, 2 and 3 negate sin, 1 and 2 cos.
+    const __m128i q32 = _mm_cvtpd_epi32(k);                          // [k0, k1, 0, 0]
+    const __m128i q = _mm_shuffle_epi32(q32, _MM_SHUFFLE(1, 1, 0, 0));  // each k in one 64-bit lane
+    const __m128i one = _mm_set1_epi32(1), two = _mm_set1_epi32(2);
+    const __m128d swap = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(q, one), one));
+    const __m128d neg_s = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(q, two), two));
+    const __m128d neg_c = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(_mm_add_epi32(q, one), two), two));
+    const __m128d sign = _mm_set1_pd(-0.0);
+    __m128d out_s = _mm_or_pd(_mm_andnot_pd(swap, s), _mm_and_pd(swap, c));
+    __m128d out_c = _mm_or_pd(_mm_andnot_pd(swap, c), _mm_and_pd(swap, s));
+    out_s = _mm_xor_pd(out_s, _mm_and_pd(neg_s, sign));
+    out_c = _mm_xor_pd(out_c, _mm_and_pd(neg_c, sign));
+    alignas(16) double rs[2], rc[2];
+    _mm_store_pd(rs, out_s);
+    _mm_store_pd(rc, out_c);
+    return {{rs[0], rc[0]}, {rs[1], rc[1]}};
+#else
+    return {sin_cos(a), sin_cos(b)};
+#endif
 }
 
 /// atan2(y, x) in (-pi, pi]: a = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; for a > tan(pi/12) the
