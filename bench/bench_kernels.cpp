@@ -7,7 +7,10 @@
 
 #include "scarasim/dynamics.hpp"
 #include "scarasim/kinematics.hpp"
+#include "scarasim/planner.hpp"
 #include "scarasim/presets.hpp"
+#include "scarasim/simulation.hpp"
+#include "scarasim/task_file.hpp"
 
 namespace {
 
@@ -68,12 +71,42 @@ void BM_ForwardDynamics(benchmark::State& s) {
     loop(s, [&](size_t i) { return forward_dynamics(in.model, in.q[i], in.qd[i], in.tau[i]); });
 }
 
+// The ODE right-hand side CVODE calls: free motion, and computed torque following a planned line
+// (the reference comes from the trajectory: closed-form IK, J^-1 and the time scaling at each call).
+void BM_OdeRhs_FreeMotion(benchmark::State& s) {
+    const auto& in = inputs();
+    const Controller none(ControllerKind::none, in.model, Vec2::Zero(), Vec2::Zero(), nullptr, Vec2::Zero());
+    ArmOde ode(in.model, none, true);
+    double ydot[4];
+    loop(s, [&](size_t i) {
+        const double y[4] = {in.q[i][0], in.q[i][1], in.qd[i][0], in.qd[i][1]};
+        ode.rhs(0.0, y, ydot);
+        return ydot[3];
+    });
+}
+void BM_OdeRhs_ComputedTorqueOnALine(benchmark::State& s) {
+    const auto& in = inputs();
+    const Task task = parse_task("start: {xy: [0.4, 0.0]}\nmotion: [{type: line, to: [0.2, 0.4], speed: 0.5, accel: 2}]\n",
+                                 "bench.yaml", TaskFormat::yaml);
+    const Trajectory plan = plan_motion(task, in.model);
+    const Controller ct(ControllerKind::computed_torque, in.model, Vec2(400, 400), Vec2(40, 40), &plan, plan.start_q());
+    ArmOde ode(in.model, ct, true);
+    double ydot[4];
+    loop(s, [&](size_t i) {
+        const double y[4] = {in.q[i][0], in.q[i][1], in.qd[i][0], in.qd[i][1]};
+        ode.rhs(plan.duration() * static_cast<double>(i) / 1024.0, y, ydot);
+        return ydot[3];
+    });
+}
+
 BENCHMARK(BM_ForwardKinematics);
 BENCHMARK(BM_InverseKinematicsBothElbows);
 BENCHMARK(BM_InverseKinematicsNumerical);
 BENCHMARK(BM_Jacobian);
 BENCHMARK(BM_InverseDynamics);
 BENCHMARK(BM_ForwardDynamics);
+BENCHMARK(BM_OdeRhs_FreeMotion);
+BENCHMARK(BM_OdeRhs_ComputedTorqueOnALine);
 
 }  // namespace
 

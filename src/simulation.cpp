@@ -10,46 +10,30 @@
 
 namespace scarasim {
 
-namespace {
+ArmOde::ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots)
+    : plant_(plant), controller_(controller), limits_(joint_limit_roots) {}
 
-// State y = [q1, q2, qd1, qd2]; roots g = [q1 - min1, max1 - q1, q2 - min2, max2 - q2].
-class ArmOde final : public OdeSystem {
-public:
-    ArmOde(const RobotModel& plant, const Controller& controller, bool limits)
-        : plant_(plant), controller_(controller), limits_(limits) {}
+Vec2 ArmOde::applied_torque(double t, const Vec2& q, const Vec2& qd) const {
+    const Vec2 tau = controller_.torque(t, q, qd);
+    const auto& max = plant_.parameters().max_torque;
+    return max ? Vec2(tau.cwiseMax(-*max).cwiseMin(*max)) : tau;
+}
 
-    int size() const override { return 4; }
-    int root_count() const override { return limits_ ? 4 : 0; }
+void ArmOde::rhs(double t, const double* y, double* ydot) {
+    const Vec2 q(y[0], y[1]), qd(y[2], y[3]);
+    const Vec2 qdd = forward_dynamics(plant_, q, qd, applied_torque(t, q, qd));
+    ydot[0] = qd[0];
+    ydot[1] = qd[1];
+    ydot[2] = qdd[0];
+    ydot[3] = qdd[1];
+}
 
-    Vec2 applied_torque(double t, const Vec2& q, const Vec2& qd) const {
-        const Vec2 tau = controller_.torque(t, q, qd);
-        const auto& max = plant_.parameters().max_torque;
-        return max ? Vec2(tau.cwiseMax(-*max).cwiseMin(*max)) : tau;
+void ArmOde::roots(double, const double* y, double* g) {
+    for (int j = 0; j < 2; ++j) {
+        g[2 * j] = y[j] - plant_.q_min()[j];
+        g[2 * j + 1] = plant_.q_max()[j] - y[j];
     }
-
-    void rhs(double t, const double* y, double* ydot) override {
-        const Vec2 q(y[0], y[1]), qd(y[2], y[3]);
-        const Vec2 qdd = forward_dynamics(plant_, q, qd, applied_torque(t, q, qd));
-        ydot[0] = qd[0];
-        ydot[1] = qd[1];
-        ydot[2] = qdd[0];
-        ydot[3] = qdd[1];
-    }
-
-    void roots(double, const double* y, double* g) override {
-        for (int j = 0; j < 2; ++j) {
-            g[2 * j] = y[j] - plant_.q_min()[j];
-            g[2 * j + 1] = plant_.q_max()[j] - y[j];
-        }
-    }
-
-private:
-    const RobotModel& plant_;
-    const Controller& controller_;
-    bool limits_;
-};
-
-}  // namespace
+}
 
 SimulationResult simulate(const RobotModel& plant, const Controller& controller, const Vec2& q0, const Vec2& qd0,
                           const SimulationOptions& options) {

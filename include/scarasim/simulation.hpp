@@ -12,6 +12,25 @@
 
 namespace scarasim {
 
+/// The closed-loop arm as an ODE for CVODE: y = [q1, q2, qd1, qd2],
+///   ydot = [qd, M(q)^-1 (sat(tau(t, q, qd)) - b(q, qd) - g(q) - tau_f(qd))],
+/// and, when asked, root functions g = [q1 - min1, max1 - q1, q2 - min2, max2 - q2].
+class ArmOde final : public OdeSystem {
+public:
+    ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots);
+    int size() const override { return 4; }
+    int root_count() const override { return limits_ ? 4 : 0; }
+    void rhs(double t, const double* y, double* ydot) override;
+    void roots(double t, const double* y, double* g) override;
+    /// The controller's torque clamped to the plant's max_torque [N m].
+    Vec2 applied_torque(double t, const Vec2& q, const Vec2& qd) const;
+
+private:
+    const RobotModel& plant_;
+    const Controller& controller_;
+    bool limits_;
+};
+
 struct SimulationOptions {
     double duration = 1.0;  ///< [s]
     double rate = 1000.0;   ///< output rows per second [1/s]
