@@ -52,6 +52,7 @@ add_library(scarasim_lib STATIC
   src/kinematics.cpp
   src/dynamics.cpp
   src/time_scaling.cpp
+  src/time_optimal.cpp
   src/path.cpp
   src/trajectory.cpp
   src/task.cpp

@@ -52,8 +52,8 @@ double polynomial_duration(double distance, const ScalarLimits& lim, double peak
     return t;
 }
 
-TimeScaling make_scaling(const Task& task, const MotionSpec& m, double distance, const ScalarLimits& lim,
-                         const std::string& limit_names) {
+TimeScaling make_scaling(const Task& task, const RobotModel& model, const MotionSpec& m, double distance,
+                         const ScalarLimits& lim, const std::string& limit_names, const JointPath& path) {
     if (distance == 0.0) return HoldProfile(m.duration.value_or(0.0));
     const bool limits = lim.has_v() || lim.has_a();
     ProfileKind kind = m.profile;
@@ -82,6 +82,22 @@ TimeScaling make_scaling(const Task& task, const MotionSpec& m, double distance,
                                                                  " and jerk)");
             if (m.duration) throw task.error(m.key + ".duration", "an scurve profile is set by its limits, not a duration");
             return SCurveProfile(distance, lim.v, lim.a, lim.j);
+        case ProfileKind::time_optimal: {
+            if (m.duration || m.speed || m.accel || m.jerk)
+                throw task.error(m.key + ".profile", "a time_optimal profile is set by the robot's torque, velocity and "
+                                                     "acceleration limits; leave out duration, speed, accel and jerk");
+            const RobotParameters& p = model.parameters();
+            if (!p.max_torque && !p.max_velocity && !p.max_acceleration)
+                throw task.error(m.key + ".profile", "a time_optimal profile needs robot.max_torque, max_velocity or "
+                                                     "max_acceleration");
+            TimeOptimalOptions options;
+            options.grid = m.grid;
+            try {
+                return TimeOptimalProfile(model, path, distance, options);
+            } catch (const TaskFailure& e) {
+                throw TaskFailure(task.error(m.key, e.what()).what());
+            }
+        }
         case ProfileKind::automatic: break;
     }
     throw task.error(m.key + ".profile", "unknown profile");
@@ -255,9 +271,11 @@ Trajectory plan_motion(const Task& task, const RobotModel& model) {
                                         "robot.max_velocity and robot.max_acceleration, or a duration");
             const ScalarLimits lim = joint_scalar_limits(model, m, dq);
             const double distance = dq.isZero(0.0) ? 0.0 : 1.0;
+            const Vec2 q0 = q;
+            const JointPath along = [q0, dq](double s) { return JointPathPoint{q0 + dq * s, dq, Vec2::Zero()}; };
             seg.motion = JointMotion{q, target,
-                                     make_scaling(task, m, distance, lim,
-                                                  "robot.max_velocity and robot.max_acceleration")};
+                                     make_scaling(task, model, m, distance, lim,
+                                                  "robot.max_velocity and robot.max_acceleration", along)};
             segments.push_back(seg);
             q = target;
             continue;
@@ -266,7 +284,15 @@ Trajectory plan_motion(const Task& task, const RobotModel& model) {
         for (Path& path : cartesian_paths(task, m, tip_position(model, q))) {
             Segment leg = seg;
             const double length = path.length();
-            TimeScaling scaling = make_scaling(task, m, length, path_scalar_limits(m), "speed and accel");
+            const JointPath along = [&model, &path, elbow](double s) {
+                const PathPoint p = path.at(s);
+                JointPathPoint j;
+                j.q = inverse_kinematics(model, p.p, elbow).q;
+                j.dq = joint_velocity(model, j.q, p.dp).value;
+                j.ddq = joint_acceleration(model, j.q, j.dq, p.ddp).value;
+                return j;
+            };
+            TimeScaling scaling = make_scaling(task, model, m, length, path_scalar_limits(m), "speed and accel", along);
             leg.motion = CartesianMotion{std::move(path), std::move(scaling), elbow};
             segments.push_back(leg);
             const auto& cart = std::get<CartesianMotion>(segments.back().motion);

@@ -11,6 +11,7 @@ const char* to_string(ProfileKind kind) {
         case ProfileKind::quintic: return "quintic";
         case ProfileKind::trapezoid: return "trapezoid";
         case ProfileKind::scurve: return "scurve";
+        case ProfileKind::time_optimal: return "time_optimal";
     }
     return "?";
 }

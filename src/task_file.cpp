@@ -238,11 +238,11 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
     MotionSpec m;
     m.key = key;
     m.type = choice(*type, key + ".type", {"joint", "line", "arc", "circle", "rectangle", "polyline", "bezier", "dwell"});
-    const std::vector<std::string> timing = {"duration", "profile", "speed", "accel", "jerk"};
+    const std::vector<std::string> timing = {"duration", "profile", "speed", "accel", "jerk", "grid"};
     std::vector<std::string> allowed = {"type"};
     auto allow = [&](std::initializer_list<const char*> more) { allowed.insert(allowed.end(), more.begin(), more.end()); };
     if (m.type == "dwell") allow({"duration"});
-    else if (m.type == "joint") allow({"to", "duration", "profile", "jerk"});
+    else if (m.type == "joint") allow({"to", "duration", "profile", "jerk", "grid"});
     else {
         allowed.insert(allowed.end(), timing.begin(), timing.end());
         allow({"elbow"});
@@ -297,9 +297,16 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
         m.jerk = joint ? deg_to_rad(j) : j;
     }
     if (auto* v = n.find("profile")) {
-        const std::string p = choice(*v, key + ".profile", {"cubic", "quintic", "trapezoid", "scurve"});
+        const std::string p = choice(*v, key + ".profile", {"cubic", "quintic", "trapezoid", "scurve", "time_optimal"});
         m.profile = p == "cubic" ? ProfileKind::cubic : p == "quintic" ? ProfileKind::quintic
-                  : p == "trapezoid" ? ProfileKind::trapezoid : ProfileKind::scurve;
+                  : p == "trapezoid" ? ProfileKind::trapezoid : p == "scurve" ? ProfileKind::scurve
+                  : ProfileKind::time_optimal;
+    }
+    if (auto* v = n.find("grid")) {
+        const double g = number(*v, key + ".grid", "intervals");
+        if (g != std::floor(g) || g < 10 || g > 1000000)
+            fail(*v, key + ".grid", format_number(g) + " is not a whole number of intervals in [10, 1000000]");
+        m.grid = static_cast<int>(g);
     }
     return m;
 }

@@ -20,7 +20,7 @@ struct PoseSpec {
     std::optional<Elbow> elbow;
 };
 
-enum class ProfileKind { automatic, cubic, quintic, trapezoid, scurve };
+enum class ProfileKind { automatic, cubic, quintic, trapezoid, scurve, time_optimal };
 const char* to_string(ProfileKind kind);
 
 struct MotionSpec {
@@ -39,6 +39,7 @@ struct MotionSpec {
     std::optional<double> accel;     ///< path acceleration limit [m/s^2]
     std::optional<double> jerk;      ///< path jerk limit [m/s^3] (joint moves: [rad/s^3] per joint)
     ProfileKind profile = ProfileKind::automatic;
+    int grid = 1000;  ///< time_optimal: intervals of the path grid
 };
 
 enum class ControllerKind { none, feedforward, pd, computed_torque };

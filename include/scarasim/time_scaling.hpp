@@ -6,13 +6,10 @@
 #include <variant>
 #include <vector>
 
-namespace scarasim {
+#include "scarasim/scalar_state.hpp"
+#include "scarasim/time_optimal.hpp"
 
-struct ScalarState {
-    double s = 0.0;    ///< position [path unit]
-    double sd = 0.0;   ///< velocity [path unit / s]
-    double sdd = 0.0;  ///< acceleration [path unit / s^2]
-};
+namespace scarasim {
 
 /// s(t) = c0 + c1 t + c2 t^2 + c3 t^3 with s(0) = 0, s(T) = D, sd(0) = v0, sd(T) = v1.
 class CubicProfile {
@@ -94,7 +91,8 @@ private:
 /// Any of the profiles above.
 class TimeScaling {
 public:
-    using Variant = std::variant<HoldProfile, CubicProfile, QuinticProfile, TrapezoidProfile, SCurveProfile>;
+    using Variant = std::variant<HoldProfile, CubicProfile, QuinticProfile, TrapezoidProfile, SCurveProfile,
+                                 TimeOptimalProfile>;
     TimeScaling() : profile_(HoldProfile(0.0)) {}
     template <typename Profile>
     TimeScaling(Profile profile) : profile_(std::move(profile)) {}  // NOLINT: implicit on purpose
