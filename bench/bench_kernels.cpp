@@ -99,6 +99,28 @@ void BM_OdeRhs_ComputedTorqueOnALine(benchmark::State& s) {
     });
 }
 
+// Time-optimal scaling of a 300 mm line at 1000 grid intervals (the cycle of configs/cycle_3kg.yaml).
+void BM_TimeOptimalLine300mm(benchmark::State& s) {
+    RobotParameters p = *find_preset("irb910sc-0.55");
+    p.payload = 3.0;
+    p.max_acceleration = deg_to_rad(Vec2(6000, 12000));
+    p.max_torque = Vec2(60, 25);
+    const RobotModel model(p);
+    const Path path = Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15));
+    const JointPath along = [&](double u) {
+        const PathPoint pp = path.at(u);
+        JointPathPoint j;
+        j.q = inverse_kinematics(model, pp.p, Elbow::righty).q;
+        j.dq = joint_velocity(model, j.q, pp.dp).value;
+        j.ddq = joint_acceleration(model, j.q, j.dq, pp.ddp).value;
+        return j;
+    };
+    for (auto _ : s) {
+        const TimeOptimalProfile profile(model, along, path.length());
+        benchmark::DoNotOptimize(profile.duration());
+    }
+}
+
 BENCHMARK(BM_ForwardKinematics);
 BENCHMARK(BM_InverseKinematicsBothElbows);
 BENCHMARK(BM_InverseKinematicsNumerical);
@@ -107,6 +129,7 @@ BENCHMARK(BM_InverseDynamics);
 BENCHMARK(BM_ForwardDynamics);
 BENCHMARK(BM_OdeRhs_FreeMotion);
 BENCHMARK(BM_OdeRhs_ComputedTorqueOnALine);
+BENCHMARK(BM_TimeOptimalLine300mm)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

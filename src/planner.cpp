@@ -15,7 +15,7 @@ namespace scarasim {
 namespace {
 
 constexpr double kSingularityDistance = 1.0e-3;  // [rad] of theta2 from 0 or +-pi
-constexpr double kLimitTolerance = 1.0e-9;       // relative
+constexpr double kLimitTolerance = 1.0e-6;       // relative, as the time-optimal profile promises
 
 Elbow elbow_of(const Vec2& q, std::optional<Elbow> fallback = std::nullopt) {
     if (q[1] > 0.0) return Elbow::righty;
@@ -53,7 +53,8 @@ double polynomial_duration(double distance, const ScalarLimits& lim, double peak
 }
 
 TimeScaling make_scaling(const Task& task, const RobotModel& model, const MotionSpec& m, double distance,
-                         const ScalarLimits& lim, const std::string& limit_names, const JointPath& path) {
+                         const ScalarLimits& lim, const std::string& limit_names, const JointPath& path,
+                         const std::vector<double>& breakpoints = {}) {
     if (distance == 0.0) return HoldProfile(m.duration.value_or(0.0));
     const bool limits = lim.has_v() || lim.has_a();
     ProfileKind kind = m.profile;
@@ -92,6 +93,7 @@ TimeScaling make_scaling(const Task& task, const RobotModel& model, const Motion
                                                      "max_acceleration");
             TimeOptimalOptions options;
             options.grid = m.grid;
+            options.breakpoints = breakpoints;
             try {
                 return TimeOptimalProfile(model, path, distance, options);
             } catch (const TaskFailure& e) {
@@ -292,7 +294,11 @@ Trajectory plan_motion(const Task& task, const RobotModel& model) {
                 j.ddq = joint_acceleration(model, j.q, j.dq, p.ddp).value;
                 return j;
             };
-            TimeScaling scaling = make_scaling(task, model, m, length, path_scalar_limits(m), "speed and accel", along);
+            std::vector<double> joints;  // where one path piece meets the next
+            double at = 0.0;
+            for (const PathPiece& piece : path.pieces()) joints.push_back(at += piece_length(piece));
+            TimeScaling scaling =
+                make_scaling(task, model, m, length, path_scalar_limits(m), "speed and accel", along, joints);
             leg.motion = CartesianMotion{std::move(path), std::move(scaling), elbow};
             segments.push_back(leg);
             const auto& cart = std::get<CartesianMotion>(segments.back().motion);
@@ -389,8 +395,15 @@ PlanReport check_plan(const Trajectory& trajectory, const std::vector<PlanRow>& 
     };
     Vec2 sum_tau2 = Vec2::Zero();
     Vec2 previous_x = rows.empty() ? Vec2::Zero() : rows.front().sample.x;
+    Vec2 previous_power = Vec2::Zero();
+    double previous_t = rows.empty() ? 0.0 : rows.front().sample.t;
     for (const PlanRow& row : rows) {
         const TrajectorySample& s = row.sample;
+        const Vec2 power = row.tau.cwiseProduct(s.qd).cwiseAbs();
+        report.peak_power = report.peak_power.cwiseMax(power);
+        report.energy += 0.5 * (power + previous_power) * (s.t - previous_t);  // trapezoidal rule
+        previous_power = power;
+        previous_t = s.t;
         report.peak_qd = report.peak_qd.cwiseMax(s.qd.cwiseAbs());
         report.peak_qdd = report.peak_qdd.cwiseMax(s.qdd.cwiseAbs());
         report.peak_tau = report.peak_tau.cwiseMax(row.tau.cwiseAbs());

@@ -266,6 +266,47 @@ struct Renderer {
         reset_frame(s);
     }
 
+    // Phase plane of the time-optimal segments: path speed against path position with the limit curves,
+    // the profile coloured by the limit that binds.
+    void phase() {
+        if (!in.trajectory) return;
+        std::ostringstream d;
+        double offset = 0.0;
+        bool any = false;
+        d << "$phase << EOD\n";
+        for (const Segment& seg : in.trajectory->segments()) {
+            const TimeScaling* scaling = std::visit([](const auto& m) { return &m.scaling; }, seg.motion);
+            const auto* optimal = std::get_if<TimeOptimalProfile>(&scaling->profile());
+            if (!optimal) continue;
+            any = true;
+            for (const PhasePoint& p : optimal->phase()) {
+                const int code = p.binding.rfind("torque", 0) == 0 ? 1 : p.binding.rfind("velocity", 0) == 0 ? 2 : 3;
+                auto finite = [](double v) { return std::isfinite(v) ? v : NAN; };
+                d << Num{offset + p.s} << ' ' << Num{p.sd} << ' ' << Num{finite(p.sd_velocity)} << ' '
+                  << Num{finite(p.sd_dynamic)} << ' ' << Num{p.sd_controllable} << ' ' << code << '\n';
+            }
+            d << "\n";
+            offset += optimal->distance();
+        }
+        d << "EOD\n";
+        if (!any) return;
+        s << d.str();
+        output("phase.png", "pngcairo size 1100,700 enhanced font 'sans,11'");
+        s << "set title " << gp_title(in.title + ": phase plane of the time-optimal segments") << "\n"
+          << "set grid\nset xlabel 'path position s [path unit: m for Cartesian, 0..1 for joint moves]'\n"
+          << "set ylabel 'path speed ds/dt [unit/s]'\nset yrange [0:*]\nset offsets 0, 0, graph 0.1, 0\n"
+          << "set palette defined (1 '#cb181d', 2 '#2171b5', 3 '#238b45')\nset cbrange [1:3]\nunset colorbox\n"
+          << "plot $phase using 1:3 with lines lw 1.5 dt 2 lc rgb '#2171b5' title 'joint-velocity limit curve', "
+          << "$phase using 1:4 with lines lw 1.5 dt 4 lc rgb '#cb181d' title 'all limits (maximum velocity curve)', "
+          << "$phase using 1:5 with lines lw 1 lc rgb '#888888' title 'controllable (can still stop)', "
+          << "$phase using 1:2:6 with lines lw 3 lc palette notitle, "
+          << "keyentry with lines lw 3 lc rgb '#cb181d' title 'time-optimal: torque limit binds', "
+          << "keyentry with lines lw 3 lc rgb '#2171b5' title 'velocity limit binds', "
+          << "keyentry with lines lw 3 lc rgb '#238b45' title 'acceleration limit binds'\n"
+          << "set yrange [*:*]\n";
+        reset_frame(s);
+    }
+
     void animation() {
         if (!in.animate) return;
         const auto* rows = in.simulation ? &in.simulation->rows : nullptr;
@@ -329,6 +370,7 @@ void render_run_plots(const PlotInput& input, const std::string& dir) {
     r.joints();
     r.torques();
     r.error();
+    r.phase();
     r.animation();
     r.run();
 }

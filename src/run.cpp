@@ -87,6 +87,8 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
             .numbers("peak_qdd", vec(p.peak_qdd))
             .numbers("peak_tau", vec(p.peak_tau))
             .numbers("rms_tau", vec(p.rms_tau))
+            .numbers("peak_power", vec(p.peak_power))
+            .numbers("energy", vec(p.energy))
             .value("min_abs_det_j", p.min_abs_det_j)
             .value("feasible", p.feasible())
             .begin_array("violations");
@@ -141,6 +143,11 @@ void print_plan_report(std::ostream& log, const PlanReport& p) {
     log << "plan: " << fmt(p.duration) << " s, tip path " << fmt(p.path_length) << " m, peak |qd| "
         << fmt(rad_to_deg(p.peak_qd[0])) << ", " << fmt(rad_to_deg(p.peak_qd[1])) << " deg/s, peak |tau| "
         << fmt(p.peak_tau[0]) << ", " << fmt(p.peak_tau[1]) << " N m, min |det J| " << fmt(p.min_abs_det_j) << " m^2\n";
+    log << "motor sizing: cycle " << fmt(p.duration) << " s; joint 1 / 2: peak |tau| " << fmt(p.peak_tau[0]) << " / "
+        << fmt(p.peak_tau[1]) << " N m, RMS tau " << fmt(p.rms_tau[0]) << " / " << fmt(p.rms_tau[1])
+        << " N m, peak speed " << fmt(rad_to_deg(p.peak_qd[0])) << " / " << fmt(rad_to_deg(p.peak_qd[1]))
+        << " deg/s, peak power " << fmt(p.peak_power[0]) << " / " << fmt(p.peak_power[1]) << " W, energy "
+        << fmt(p.energy[0]) << " / " << fmt(p.energy[1]) << " J per cycle\n";
     if (p.feasible()) log << "plan: feasible\n";
     for (const Violation& v : p.violations) log << "plan: " << v.message() << "\n";
 }

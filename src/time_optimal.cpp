@@ -19,20 +19,33 @@ struct Constraint {
     double alpha, beta, gamma;
 };
 
-// The limits at one grid point, linear in (u, x). At most 2 joints x (2 torque + 2 acceleration)
-// + velocity + x >= 0 + 2 for the next controllable set.
-struct PointConstraints {
-    Constraint c[12];
+// The limits of one grid interval, linear in (u, x): those of its start point (2 joints x (2 torque +
+// 2 acceleration) + velocity + x >= 0), those of its end point reached with the same u, and 2 for the
+// next controllable set.
+template <int Capacity>
+struct ConstraintSet {
+    Constraint c[Capacity];
     int n = 0;
     void add(double alpha, double beta, double gamma) { c[n++] = {alpha, beta, gamma}; }
+    /// The constraints of the interval's end point, x_end = x + 2 delta u, in terms of (u, x).
+    template <int Other>
+    void add_end(const ConstraintSet<Other>& end, double delta) {
+        for (int k = 0; k < end.n; ++k) add(end.c[k].alpha + 2.0 * delta * end.c[k].beta, end.c[k].beta, end.c[k].gamma);
+    }
+    template <int Other>
+    void add_all(const ConstraintSet<Other>& other) {
+        for (int k = 0; k < other.n; ++k) c[n++] = other.c[k];
+    }
 };
+using PointLimits = ConstraintSet<10>;       // one grid point
+using PointConstraints = ConstraintSet<24>;  // one interval: both ends and the next controllable set
 
 // The constraints of grid point `p` at scale `scale` of the limits; `sd_hint` > 0 linearises viscous
 // friction F_v |q'| sd <= F_v |q'| (x / (2 sd_hint) + sd_hint / 2) (the tangent of sqrt at the hint: an
 // over-estimate, so the result stays feasible).
-PointConstraints constraints_at(const RobotModel& model, const JointPathPoint& p, double scale, double sd_hint) {
+PointLimits constraints_at(const RobotModel& model, const JointPathPoint& p, double scale, double sd_hint) {
     const RobotParameters& lim = model.parameters();
-    PointConstraints pc;
+    PointLimits pc;
     if (lim.max_torque) {
         const Mat2 m = mass_matrix(model, p.q);
         const Vec2 a = m * p.dq;
@@ -82,35 +95,42 @@ struct Interval {
     bool empty() const { return !(lo <= hi); }
 };
 
-Interval feasible_x(const PointConstraints& pc) {
+template <int Capacity>
+Interval feasible_x(const ConstraintSet<Capacity>& pc) {
     Interval x{0.0, kInf};
+    // Bounds on u as lines p + r x: lower bounds from alpha < 0, upper bounds from alpha > 0.
+    double lo_p[Capacity], lo_r[Capacity], hi_p[Capacity], hi_r[Capacity];
+    int n_lo = 0, n_hi = 0;
     for (int k = 0; k < pc.n; ++k) {
         const Constraint& a = pc.c[k];
-        if (a.alpha != 0.0) continue;
-        if (a.beta > 0.0) x.hi = std::min(x.hi, a.gamma / a.beta);
-        else if (a.beta < 0.0) x.lo = std::max(x.lo, a.gamma / a.beta);
-        else if (a.gamma < 0.0) return {1.0, 0.0};
+        if (a.alpha < 0.0) {
+            lo_p[n_lo] = a.gamma / a.alpha;
+            lo_r[n_lo++] = -a.beta / a.alpha;
+        } else if (a.alpha > 0.0) {
+            hi_p[n_hi] = a.gamma / a.alpha;
+            hi_r[n_hi++] = -a.beta / a.alpha;
+        } else if (a.beta > 0.0) {
+            x.hi = std::min(x.hi, a.gamma / a.beta);
+        } else if (a.beta < 0.0) {
+            x.lo = std::max(x.lo, a.gamma / a.beta);
+        } else if (a.gamma < 0.0) {
+            return {1.0, 0.0};
+        }
     }
-    for (int k = 0; k < pc.n; ++k) {
-        const Constraint& lower = pc.c[k];  // u >= (gamma - beta x) / alpha for alpha < 0
-        if (!(lower.alpha < 0.0)) continue;
-        const double p_lo = lower.gamma / lower.alpha, r_lo = -lower.beta / lower.alpha;
-        for (int l = 0; l < pc.n; ++l) {
-            const Constraint& upper = pc.c[l];  // u <= (gamma - beta x) / alpha for alpha > 0
-            if (!(upper.alpha > 0.0)) continue;
-            const double p_hi = upper.gamma / upper.alpha, r_hi = -upper.beta / upper.alpha;
-            // p_lo + r_lo x <= p_hi + r_hi x  <=>  (r_lo - r_hi) x <= p_hi - p_lo
-            const double slope = r_lo - r_hi, rhs = p_hi - p_lo;
+    // Each pair: p_lo + r_lo x <= p_hi + r_hi x  <=>  (r_lo - r_hi) x <= p_hi - p_lo.
+    for (int k = 0; k < n_lo; ++k)
+        for (int l = 0; l < n_hi; ++l) {
+            const double slope = lo_r[k] - hi_r[l], rhs = hi_p[l] - lo_p[k];
             if (slope > 0.0) x.hi = std::min(x.hi, rhs / slope);
             else if (slope < 0.0) x.lo = std::max(x.lo, rhs / slope);
             else if (rhs < 0.0) return {1.0, 0.0};
         }
-    }
     return x;
 }
 
 // The admissible u at a given x: [max of lower bounds, min of upper bounds].
-Interval feasible_u(const PointConstraints& pc, double x) {
+template <int Capacity>
+Interval feasible_u(const ConstraintSet<Capacity>& pc, double x) {
     Interval u{-kInf, kInf};
     for (int k = 0; k < pc.n; ++k) {
         const Constraint& a = pc.c[k];
@@ -132,6 +152,14 @@ TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath&
     s_.resize(static_cast<size_t>(options.grid) + 1);
     for (size_t i = 0; i < s_.size(); ++i) s_[i] = length * static_cast<double>(i) / options.grid;
     s_.back() = length;
+    // Move the nearest inner grid point onto each breakpoint.
+    breaks_.assign(s_.size(), false);
+    for (double b : options.breakpoints) {
+        if (!(b > 0.0 && b < length)) continue;
+        const size_t i = std::clamp<size_t>(static_cast<size_t>(std::lround(b / length * options.grid)), 1, s_.size() - 2);
+        s_[i] = b;
+        breaks_[i] = true;
+    }
     // Viscous friction is linearised around the previous solution's speed: a few passes.
     const bool viscous = !p.friction.viscous.isZero(0.0) && p.max_torque;
     std::vector<double> hint(s_.size(), 0.0);
@@ -165,21 +193,38 @@ void TimeOptimalProfile::solve(const RobotModel& model, const JointPath& path, c
     const RobotParameters& rp = model.parameters();
     const size_t n = s_.size();
     std::vector<JointPathPoint> points(n);
-    std::vector<PointConstraints> base(n);
+    std::vector<PointLimits> base(n);  // the limits at each point (right-hand limits at a breakpoint)
+    std::vector<std::pair<size_t, PointLimits>> left;  // the left-hand limits at breakpoints
     std::vector<Interval> own(n);
     for (size_t i = 0; i < n; ++i) {
         points[i] = path(s_[i]);
         base[i] = constraints_at(model, points[i], scale, hint[i]);
+        if (breaks_[i])
+            left.emplace_back(i, constraints_at(model, path(s_[i] - 1e-9 * std::max(1.0, std::abs(s_[i]))), scale, hint[i]));
         own[i] = feasible_x(base[i]);
     }
+    auto limits_left_of = [&](size_t i) -> const PointLimits& {
+        if (breaks_[i])
+            for (const auto& [at, limits] : left)
+                if (at == i) return limits;
+        return base[i];
+    };
     // Backward pass: controllable sets K_i.
     std::vector<Interval> k(n);
     const double x_end = options.v1 * options.v1, x_start = options.v0 * options.v0;
     k[n - 1] = {x_end, x_end};
     if (own[n - 1].empty() || x_end > own[n - 1].hi * (1 + 1e-12) || x_end < own[n - 1].lo)
         throw TaskFailure("time-optimal profile: the end speed violates the limits at the end of the path [" + format_number(own[n - 1].lo) + ", " + format_number(own[n - 1].hi) + "]");
+    // Each interval holds the limits at both of its ends with its one u (first-order interpolation in
+    // the paper's terms), so that between grid points they are exceeded by O(delta^2) only.
+    auto interval_constraints = [&](size_t i) {
+        PointConstraints pc;
+        pc.add_all(base[i]);
+        pc.add_end(limits_left_of(i + 1), s_[i + 1] - s_[i]);
+        return pc;
+    };
     for (size_t i = n - 1; i-- > 0;) {
-        PointConstraints pc = base[i];
+        PointConstraints pc = interval_constraints(i);
         const double delta = s_[i + 1] - s_[i];
         pc.add(2.0 * delta, 1.0, k[i + 1].hi);     // x + 2 delta u <= K_{i+1}.hi
         pc.add(-2.0 * delta, -1.0, -k[i + 1].lo);  // x + 2 delta u >= K_{i+1}.lo
@@ -196,7 +241,7 @@ void TimeOptimalProfile::solve(const RobotModel& model, const JointPath& path, c
     t_.assign(n, 0.0);
     x_[0] = std::clamp(x_start, k[0].lo, k[0].hi);
     for (size_t i = 0; i + 1 < n; ++i) {
-        PointConstraints pc = base[i];
+        PointConstraints pc = interval_constraints(i);
         const double delta = s_[i + 1] - s_[i];
         pc.add(2.0 * delta, 1.0, k[i + 1].hi);
         pc.add(-2.0 * delta, -1.0, -k[i + 1].lo);

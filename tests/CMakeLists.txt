@@ -10,6 +10,7 @@ add_executable(scarasim_tests
   test_path.cpp
   test_task_file.cpp
   test_planner.cpp
+  test_time_optimal.cpp
   test_simulation.cpp
   test_cli.cpp
   test_end_to_end.cpp

@@ -87,6 +87,19 @@ TEST_F(EndToEnd, DemoWritesEveryOutput) {
     EXPECT_EQ(sim.substr(0, sim.find('\n')), "t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,energy,q1_ref,q2_ref,x_ref,y_ref,e_xy");
 }
 
+TEST_F(EndToEnd, TimeOptimalCycleReportsMotorSizingAndDrawsThePhasePlane) {
+    const Result r = scarasim("run " + config("cycle_3kg.yaml") + " -o " + out("cycle"));
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("motor sizing: cycle"), std::string::npos) << r.out;
+    EXPECT_GT(fs::file_size(dir / "cycle" / "phase.png"), 1000u);
+    const std::string summary = slurp(dir / "cycle" / "summary.json");
+    for (const char* key : {"\"peak_tau\"", "\"rms_tau\"", "\"peak_power\"", "\"energy\"", "\"peak_qd\""})
+        EXPECT_NE(summary.find(key), std::string::npos) << key;
+    const Result c = scarasim("check " + config("cycle_6kg.yaml"));
+    EXPECT_EQ(c.code, 0);
+    EXPECT_NE(c.out.find("motor sizing"), std::string::npos);
+}
+
 TEST_F(EndToEnd, AnimateAddsAGif) {
     const Result r = scarasim("run " + config("circle.yaml") + " --animate -q -o " + out("circle"));
     ASSERT_EQ(r.code, 0) << r.out;
@@ -127,7 +140,7 @@ TEST_F(EndToEnd, ConfigsRunWithTheirExpectedOutcome) {
     const std::pair<const char*, int> expected[] = {
         {"joint_move.yaml", 0}, {"two_lines.yaml", 0}, {"three_lines.yaml", 0}, {"circle.yaml", 0},
         {"rectangle.yaml", 0},  {"bezier.yaml", 0},    {"free_swing.yaml", 0},  {"pick_and_place.yaml", 0},
-        {"unreachable.yaml", 1}};
+        {"unreachable.yaml", 1}, {"cycle_0kg.yaml", 0}, {"cycle_3kg.yaml", 0}, {"cycle_6kg.yaml", 0}};
     for (const auto& [name, code] : expected) {
         const Result r = scarasim("run " + config(name) + " --no-plots -q -o " + out(name));
         EXPECT_EQ(r.code, code) << name << ": " << r.out;

@@ -176,7 +176,7 @@ TEST(TaskFile, UnknownExtensionAndMissingFile) {
 TEST(TaskFile, EveryConfigLoads) {
     for (const char* name : {"demo.yaml", "demo.ini", "joint_move.yaml", "two_lines.yaml", "three_lines.yaml",
                              "circle.yaml", "rectangle.yaml", "bezier.yaml", "unreachable.yaml", "free_swing.yaml",
-                             "pick_and_place.yaml"}) {
+                             "pick_and_place.yaml", "cycle_0kg.yaml", "cycle_3kg.yaml", "cycle_6kg.yaml"}) {
         EXPECT_NO_THROW(load_task(kConfigs + name)) << name;
     }
 }

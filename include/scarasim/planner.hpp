@@ -55,6 +55,8 @@ struct PlanReport {
     Vec2 peak_qdd = Vec2::Zero();             ///< max |qdd| per joint [rad/s^2]
     Vec2 peak_tau = Vec2::Zero();             ///< max |tau| per joint [N m]
     Vec2 rms_tau = Vec2::Zero();              ///< RMS torque per joint over the samples [N m]
+    Vec2 peak_power = Vec2::Zero();           ///< max |tau_j qd_j|, mechanical power per joint [W]
+    Vec2 energy = Vec2::Zero();               ///< integral of |tau_j qd_j| dt over the plan [J]
     double min_abs_det_j = 0.0;               ///< [m^2]
     double path_length = 0.0;                 ///< tip path length over the plan [m]
     std::vector<Violation> violations;

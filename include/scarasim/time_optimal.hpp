@@ -33,6 +33,9 @@ struct TimeOptimalOptions {
     int grid = 1000;       ///< intervals of the path grid
     double v0 = 0.0;       ///< path speed at the start [path unit / s]
     double v1 = 0.0;       ///< path speed at the end
+    /// Path positions where q'' may jump (the joints between path pieces); grid points are placed
+    /// there, and the path is evaluated on both sides of them.
+    std::vector<double> breakpoints;
 };
 
 /// One grid point of the phase plane (path speed against path position) with its limit curves.
@@ -63,6 +66,7 @@ private:
     void solve(const RobotModel& model, const JointPath& path, const TimeOptimalOptions& options, double scale,
                const std::vector<double>& speed_hint);
     std::vector<double> s_, x_, u_, t_;
+    std::vector<bool> breaks_;  ///< grid points on a breakpoint
     std::vector<PhasePoint> phase_;
     double scale_ = 1.0;
 };

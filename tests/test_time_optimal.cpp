@@ -1,0 +1,195 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "scarasim/dynamics.hpp"
+#include "scarasim/error.hpp"
+#include "scarasim/planner.hpp"
+#include "scarasim/simulation.hpp"
+#include "scarasim/task_file.hpp"
+#include "scarasim/time_optimal.hpp"
+
+namespace scarasim {
+namespace {
+
+const char* kRobot = R"(robot:
+  preset: irb910sc-0.55
+  payload: 3.0
+  max_acceleration: [6000, 12000]
+  max_torque: [60, 25]
+start: {xy: [0.40, -0.15], elbow: righty}
+)";
+
+Task task_with(const std::string& motion) {
+    return parse_task(std::string(kRobot) + "motion:\n" + motion, "t.yaml", TaskFormat::yaml);
+}
+
+// The largest ratio |value| / limit over torque, velocity and acceleration at one sample.
+double limit_ratio(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
+    const RobotParameters& p = model.parameters();
+    double r = 0.0;
+    r = std::max(r, inverse_dynamics(model, q, qd, qdd).cwiseAbs().cwiseQuotient(*p.max_torque).maxCoeff());
+    r = std::max(r, qd.cwiseAbs().cwiseQuotient(*p.max_velocity).maxCoeff());
+    r = std::max(r, qdd.cwiseAbs().cwiseQuotient(*p.max_acceleration).maxCoeff());
+    return r;
+}
+
+struct Planned {
+    Task task;
+    RobotModel model;
+    Trajectory trajectory;
+};
+
+Planned plan(const std::string& motion) {
+    Task task = task_with(motion);
+    RobotModel model(task.robot);
+    Trajectory t = plan_motion(task, model);
+    return {task, model, t};
+}
+
+const char* kLine = "  - {type: line, to: [0.40, 0.15], profile: time_optimal}\n";
+
+class TimeOptimalOnPaths : public ::testing::TestWithParam<std::tuple<const char*, int, double>> {};
+
+// Limits hold at every output sample, and at almost every instant one of them is active (as
+// optimality requires) up to the discretisation: within an interval of the grid the active limit's
+// ratio dips by O(1/grid), so the tolerance shrinks with the grid.
+TEST_P(TimeOptimalOnPaths, LimitsHoldOnEverySampleAndOneIsAlwaysActive) {
+    const auto [path, grid, tolerance] = GetParam();
+    const std::string motion = "  - {" + std::string(path) + ", profile: time_optimal, grid: " + std::to_string(grid) + "}\n";
+    {
+        SCOPED_TRACE(motion);
+        const Planned p = plan(motion);
+        const auto rows = sample_plan(p.trajectory, p.model, 5000.0);
+        const PlanReport report = check_plan(p.trajectory, rows, p.model);
+        EXPECT_TRUE(report.feasible()) << (report.feasible() ? "" : report.violations.front().message());
+        size_t active = 0;
+        for (const PlanRow& row : rows) {
+            const double r = limit_ratio(p.model, row.sample.q, row.sample.qd, row.sample.qdd);
+            ASSERT_LE(r, 1.0 + 1e-6) << "t = " << row.sample.t;
+            if (r >= 1.0 - tolerance) ++active;
+        }
+        // The exceptions: the samples around the switch from accelerating to braking.
+        EXPECT_GE(static_cast<double>(active), 0.985 * static_cast<double>(rows.size()))
+            << active << " of " << rows.size() << " samples within " << tolerance << " of a limit";
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Paths, TimeOptimalOnPaths,
+    ::testing::Values(std::make_tuple("type: line, to: [0.40, 0.15]", 1000, 1e-2),
+                      std::make_tuple("type: line, to: [0.40, 0.15]", 4000, 2.5e-3),
+                      std::make_tuple("type: joint, to: {q: [60, 30]}", 1000, 1e-2),
+                      std::make_tuple("type: joint, to: {q: [60, 30]}", 4000, 2.5e-3),
+                      std::make_tuple("type: arc, center: [0.30, -0.15], to: [0.30, -0.05]", 1000, 1e-2),
+                      std::make_tuple("type: polyline, points: [[0.40, 0.10], [0.20, 0.30]], corner_radius: 0.05", 1000, 2e-2),
+                      std::make_tuple("type: polyline, points: [[0.40, 0.10], [0.20, 0.30]], corner_radius: 0.05", 4000, 5e-3)));
+
+// The best trapezoid on the same path: the shortest rest-to-rest trapezoid in path speed whose every
+// sample respects the limits, searched over the cruise speed and, for each, the largest acceleration.
+double best_trapezoid(const RobotModel& model, const Path& path, Elbow elbow) {
+    auto feasible = [&](double v, double a) {
+        const TrapezoidProfile t = TrapezoidProfile::from_limits(path.length(), v, a);
+        for (int k = 0; k <= 2000; ++k) {
+            const ScalarState st = t.at(t.duration() * k / 2000.0);
+            const PathPoint pp = path.at(st.s);
+            const Vec2 q = inverse_kinematics(model, pp.p, elbow).q;
+            const Vec2 qd = joint_velocity(model, q, pp.dp * st.sd).value;
+            const Vec2 qdd = joint_acceleration(model, q, qd, pp.ddp * st.sd * st.sd + pp.dp * st.sdd).value;
+            if (limit_ratio(model, q, qd, qdd) > 1.0) return false;
+        }
+        return true;
+    };
+    double best = INFINITY;
+    for (double v = 0.1; v <= 6.0; v += 0.05) {
+        double lo = 0.0, hi = 200.0;
+        if (!feasible(v, 1e-3)) continue;
+        for (int i = 0; i < 40; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            (feasible(v, mid) ? lo : hi) = mid;
+        }
+        if (lo > 0.0) best = std::min(best, TrapezoidProfile::from_limits(path.length(), v, lo).duration());
+    }
+    return best;
+}
+
+TEST(TimeOptimal, NeverSlowerThanTheBestTrapezoid) {
+    const Planned p = plan(kLine);
+    const double optimal = p.trajectory.duration();
+    const double trapezoid = best_trapezoid(p.model, Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15)), Elbow::righty);
+    EXPECT_LE(optimal, trapezoid);
+    EXPECT_GT(optimal, 0.5 * trapezoid);  // and in the right range
+    std::printf("time-optimal %.4f s, best trapezoid %.4f s\n", optimal, trapezoid);
+}
+
+TEST(TimeOptimal, TimeConvergesAsTheGridIsRefined) {
+    std::vector<double> times;
+    for (int grid : {100, 200, 400, 800, 1600, 3200}) {
+        const Planned p = plan("  - {type: line, to: [0.40, 0.15], profile: time_optimal, grid: " + std::to_string(grid) + "}\n");
+        times.push_back(p.trajectory.duration());
+        std::printf("grid %4d: %.9f s\n", grid, times.back());
+    }
+    for (size_t i = 2; i < times.size(); ++i)
+        EXPECT_LT(std::abs(times[i] - times[i - 1]), std::abs(times[i - 1] - times[i - 2]) * 0.75 + 1e-12) << i;
+    EXPECT_LT(std::abs(times.back() - times[times.size() - 2]) / times.back(), 1e-3);
+}
+
+TEST(TimeOptimal, FeedforwardSimulationStaysWithinSaturation) {
+    const Planned p = plan(kLine);
+    const Controller ff(ControllerKind::feedforward, p.model, Vec2::Zero(), Vec2::Zero(), &p.trajectory, p.trajectory.start_q());
+    SimulationOptions o;
+    o.duration = p.trajectory.duration();
+    o.rate = 2000.0;
+    const SimulationResult r = simulate(p.model, ff, p.trajectory.start_q(), Vec2::Zero(), o);
+    ASSERT_TRUE(r.ok()) << r.error;
+    for (const SimRow& row : r.rows) {
+        const Vec2 commanded = ff.torque(row.t, row.q, row.qd);
+        ASSERT_LE(commanded.cwiseAbs().cwiseQuotient(*p.model.parameters().max_torque).maxCoeff(), 1.0 + 1e-6) << row.t;
+    }
+    EXPECT_LT(r.max_e_xy, 1e-3);  // open loop, and still on the path
+}
+
+TEST(TimeOptimal, EndSpeedsAreHonoured) {
+    const Task task = task_with(kLine);
+    const RobotModel model(task.robot);
+    const Path path = Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15));
+    const JointPath along = [&](double s) {
+        const PathPoint pp = path.at(s);
+        JointPathPoint j;
+        j.q = inverse_kinematics(model, pp.p, Elbow::righty).q;
+        j.dq = joint_velocity(model, j.q, pp.dp).value;
+        j.ddq = joint_acceleration(model, j.q, j.dq, pp.ddp).value;
+        return j;
+    };
+    TimeOptimalOptions o;
+    o.v0 = 0.5;
+    o.v1 = 1.0;
+    const TimeOptimalProfile prof(model, along, path.length(), o);
+    EXPECT_NEAR(prof.at(0.0).sd, 0.5, 1e-9);
+    EXPECT_NEAR(prof.at(prof.duration()).sd, 1.0, 1e-9);
+    EXPECT_DOUBLE_EQ(prof.at(prof.duration()).s, path.length());
+    const TimeOptimalProfile rest(model, along, path.length());
+    EXPECT_LT(prof.duration(), rest.duration());  // a flying start is faster
+}
+
+TEST(TimeOptimal, TooWeakMotorsAreReported) {
+    // Vertical arm whose joint-1 torque limit cannot hold it up: no motion is feasible.
+    const Task task = parse_task(R"(robot: {gravity: [0, -9.81], max_torque: [5, 5], max_acceleration: [1000, 1000]}
+start: {q: [0, 0]}
+motion: [{type: joint, to: {q: [30, 0]}, profile: time_optimal}]
+)", "weak.yaml", TaskFormat::yaml);
+    const RobotModel model(task.robot);
+    try {
+        plan_motion(task, model);
+        FAIL();
+    } catch (const TaskFailure& e) {
+        EXPECT_NE(std::string(e.what()).find("weak.yaml:3: motion[0]"), std::string::npos) << e.what();
+    }
+    // A time-optimal profile without any limit is an input error.
+    const Task unlimited = parse_task("robot: {max_velocity: [1, 1]}\nmotion: [{type: joint, to: {q: [10, 80]}, profile: time_optimal}]\n",
+                                      "u.yaml", TaskFormat::yaml);
+    EXPECT_NO_THROW(plan_motion(unlimited, RobotModel(unlimited.robot)));
+}
+
+}  // namespace
+}  // namespace scarasim
