@@ -54,6 +54,14 @@ void BM_InverseKinematicsBothElbows(benchmark::State& s) {
     const auto& in = inputs();
     loop(s, [&](size_t i) { return inverse_kinematics(in.model, in.points[i]); });
 }
+// The same along a path (consecutive points of a circle), as the planner calls it: the octant
+// branches of atan2 are then predictable.
+void BM_InverseKinematicsBothElbowsAlongAPath(benchmark::State& s) {
+    const auto& in = inputs();
+    std::vector<Vec2> circle;
+    for (int i = 0; i < 1024; ++i) circle.push_back(Vec2(0.35, 0.0) + 0.12 * Vec2(std::cos(i * 2 * kPi / 1024), std::sin(i * 2 * kPi / 1024)));
+    loop(s, [&](size_t i) { return inverse_kinematics(in.model, circle[i]); });
+}
 void BM_InverseKinematicsNumerical(benchmark::State& s) {
     const auto& in = inputs();
     loop(s, [&](size_t i) { return inverse_kinematics_numerical(in.model, in.points[i], in.q[(i + 1) & 1023]); });
@@ -123,6 +131,7 @@ void BM_TimeOptimalLine300mm(benchmark::State& s) {
 
 BENCHMARK(BM_ForwardKinematics);
 BENCHMARK(BM_InverseKinematicsBothElbows);
+BENCHMARK(BM_InverseKinematicsBothElbowsAlongAPath);
 BENCHMARK(BM_InverseKinematicsNumerical);
 BENCHMARK(BM_Jacobian);
 BENCHMARK(BM_InverseDynamics);

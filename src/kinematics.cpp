@@ -65,15 +65,15 @@ constexpr double kBoundaryTolerance = 1.0e-12;  // on the acos argument
 constexpr double kLimitTolerance = 1.0e-12;     // [rad]
 
 double beyond_limit(double value, double lo, double hi) {
-    return std::max({lo - value, value - hi, 0.0});
+    const double below = lo - value, above = value - hi;
+    return below > 0.0 ? below : (above > 0.0 ? above : 0.0);
 }
 
-// q1 in (-pi, pi], or shifted by a turn when that brings it inside the joint limits.
+// q1 (in (-pi, pi]), or shifted by a turn when that brings it inside the joint limits.
 double fit_turn(double q1, double lo, double hi) {
-    q1 = wrap_angle(q1);
+    if (beyond_limit(q1, lo, hi) <= kLimitTolerance) return q1;
     for (double shifted : {q1 + 2.0 * kPi, q1 - 2.0 * kPi})
-        if (beyond_limit(q1, lo, hi) > kLimitTolerance && beyond_limit(shifted, lo, hi) <= kLimitTolerance)
-            return shifted;
+        if (beyond_limit(shifted, lo, hi) <= kLimitTolerance) return shifted;
     return q1;
 }
 
@@ -129,7 +129,7 @@ IkSolution solution_for(const RobotModel& model, const IkGeometry& g, Elbow elbo
         q1 = std::atan2(y, x);  // stretched towards the point
         q2 = 0.0;
     } else if (g.reach == IkStatus::inside_inner_hole) {
-        q1 = std::atan2(y, x) + (model.l1() >= model.l2() ? 0.0 : kPi);  // folded towards the point
+        q1 = wrap_angle(std::atan2(y, x) + (model.l1() >= model.l2() ? 0.0 : kPi));  // folded towards the point
         q2 = sign * kPi;
     }
     s.q = Vec2(fit_turn(q1, model.q_min()[0], model.q_max()[0]), q2);
