@@ -254,17 +254,21 @@ ConfigNode parse_ini(const std::string& text, const std::string& file) {
     if (result < 0) throw InputError("", "could not parse the INI file", file);
     if (st.root.entries.empty() && st.motions.empty() && st.links.empty())
         throw InputError("", "the task file is empty", file);
+    // [link1] and [link2] (either may be left out: the preset's link stays) become robot.links.
     auto put_links = [&](std::map<int, ConfigNode>& links, ConfigNode& robot) {
         if (links.empty()) return;
         ConfigNode list;
         list.kind = ConfigNode::Kind::list;
         list.line = links.begin()->second.line;
-        int expected = 1;
-        for (auto& [n, node] : links) {
-            if (n != expected)
-                throw InputError("[link" + std::to_string(n) + "]", "links are numbered 1 and 2", file, node.line);
-            ++expected;
-            list.items.push_back(node);
+        for (auto& [n, node] : links)
+            if (n < 1 || n > 2)
+                throw InputError("[link" + std::to_string(n) + "]",
+                                 "links are numbered 1 and 2", file, node.line);
+        for (int n = 1; n <= 2; ++n) {
+            ConfigNode empty;
+            empty.kind = ConfigNode::Kind::map;
+            empty.line = list.line;
+            list.items.push_back(links.count(n) ? links[n] : empty);
         }
         robot.entries.emplace_back("links", list);
     };

@@ -279,14 +279,19 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
     } catch (const std::exception& e) {
         fail(1, std::string("internal error: ") + e.what());
     }
-    try {
-        write_summary((dir / "summary.json").string(), task, result, controller ? &*controller : nullptr, &sim_options);
-        if (options.plots && task.output.plots && result.exit_code != 2) {
+    // Plots first, so that summary.json also says when they failed.
+    if (options.plots && task.output.plots && result.exit_code != 2) {
+        try {
             plot.animate = options.animate;
             render_run_plots(plot, result.output_dir);
+        } catch (const std::exception& e) {
+            if (result.exit_code == 0) fail(1, std::string("plotting failed: ") + e.what());
         }
+    }
+    try {
+        write_summary((dir / "summary.json").string(), task, result, controller ? &*controller : nullptr, &sim_options);
     } catch (const std::exception& e) {
-        if (result.exit_code == 0) fail(1, std::string("writing outputs failed: ") + e.what());
+        if (result.exit_code == 0) fail(1, std::string("writing summary.json failed: ") + e.what());
     }
     if (!options.quiet) {
         if (result.exit_code == 0) log << "ok: outputs in " << result.output_dir << "\n";

@@ -98,6 +98,24 @@ plots = false
     EXPECT_FALSE(t.output.plots);
 }
 
+TEST(TaskFile, IniControllerModelSections) {
+    const Task t = parse_task(R"([robot]
+payload = 3
+[controller_model]
+payload = 0
+[controller_link2]
+mass = 4.5
+[simulate]
+duration = 1
+)", "c.ini", TaskFormat::ini);
+    ASSERT_TRUE(t.simulate.controller_robot.has_value());
+    EXPECT_EQ(t.robot.payload, 3.0);
+    EXPECT_EQ(t.simulate.controller_robot->payload, 0.0);
+    EXPECT_EQ(t.simulate.controller_robot->links[1].mass, 4.5);
+    EXPECT_EQ(t.robot.links[1].mass, 4.0);
+    EXPECT_EQ(t.simulate.controller_robot->links[0].mass, 5.0);  // the rest from the plant
+}
+
 struct Bad {
     const char* name;
     TaskFormat format;
