@@ -115,14 +115,7 @@ void BM_TimeOptimalLine300mm(benchmark::State& s) {
     p.max_torque = Vec2(60, 25);
     const RobotModel model(p);
     const Path path = Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15));
-    const JointPath along = [&](double u) {
-        const PathPoint pp = path.at(u);
-        JointPathPoint j;
-        j.q = inverse_kinematics(model, pp.p, Elbow::righty).q;
-        j.dq = joint_velocity(model, j.q, pp.dp).value;
-        j.ddq = joint_acceleration(model, j.q, j.dq, pp.ddp).value;
-        return j;
-    };
+    const JointPath along = cartesian_joint_path(model, path, Elbow::righty);
     for (auto _ : s) {
         const TimeOptimalProfile profile(model, along, path.length());
         benchmark::DoNotOptimize(profile.duration());

@@ -286,14 +286,7 @@ Trajectory plan_motion(const Task& task, const RobotModel& model) {
         for (Path& path : cartesian_paths(task, m, tip_position(model, q))) {
             Segment leg = seg;
             const double length = path.length();
-            const JointPath along = [&model, &path, elbow](double s) {
-                const PathPoint p = path.at(s);
-                JointPathPoint j;
-                j.q = inverse_kinematics(model, p.p, elbow).q;
-                j.dq = joint_velocity(model, j.q, p.dp).value;
-                j.ddq = joint_acceleration(model, j.q, j.dq, p.ddp).value;
-                return j;
-            };
+            const JointPath along = cartesian_joint_path(model, path, elbow);
             std::vector<double> joints;  // where one path piece meets the next
             double at = 0.0;
             for (const PathPiece& piece : path.pieces()) joints.push_back(at += piece_length(piece));

@@ -4,6 +4,24 @@
 
 namespace scarasim {
 
+CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, Elbow elbow, double s) {
+    CartesianJointPoint c;
+    c.tip = path.at(s);
+    const IkSolution ik = inverse_kinematics(model, c.tip.p, elbow);
+    c.reachable = ik.ok();
+    c.joint.q = ik.q;
+    const JointRates dq = joint_velocity(model, c.joint.q, c.tip.dp);
+    const JointRates ddq = joint_acceleration(model, c.joint.q, dq.value, c.tip.ddp);
+    c.joint.dq = dq.value;
+    c.joint.ddq = ddq.value;
+    c.damped = dq.damped || ddq.damped;
+    return c;
+}
+
+JointPath cartesian_joint_path(const RobotModel& model, const Path& path, Elbow elbow) {
+    return [&model, &path, elbow](double s) { return cartesian_joint_point(model, path, elbow, s).joint; };
+}
+
 double Segment::duration() const {
     return std::visit([](const auto& m) { return m.scaling.duration(); }, motion);
 }
@@ -41,18 +59,15 @@ TrajectorySample Trajectory::sample_segment(size_t index, double tau) const {
     }
     const auto& cart = std::get<CartesianMotion>(segment.motion);
     const ScalarState s = cart.scaling.at(tau);
-    const PathPoint p = cart.path.at(s.s);
-    out.x = p.p;
-    out.xd = p.dp * s.sd;
-    out.xdd = p.ddp * (s.sd * s.sd) + p.dp * s.sdd;
-    const IkSolution ik = inverse_kinematics(model_, out.x, cart.elbow);
-    out.reachable = ik.ok();
-    out.q = ik.q;
-    const JointRates qd = joint_velocity(model_, out.q, out.xd);
-    const JointRates qdd = joint_acceleration(model_, out.q, qd.value, out.xdd);
-    out.qd = qd.value;
-    out.qdd = qdd.value;
-    out.damped = qd.damped || qdd.damped;
+    const CartesianJointPoint c = cartesian_joint_point(model_, cart.path, cart.elbow, s.s);
+    out.x = c.tip.p;
+    out.xd = c.tip.dp * s.sd;
+    out.xdd = c.tip.ddp * (s.sd * s.sd) + c.tip.dp * s.sdd;
+    out.reachable = c.reachable;
+    out.damped = c.damped;
+    out.q = c.joint.q;
+    out.qd = c.joint.dq * s.sd;
+    out.qdd = c.joint.dq * s.sdd + c.joint.ddq * (s.sd * s.sd);
     return out;
 }
 

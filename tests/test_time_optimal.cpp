@@ -153,14 +153,7 @@ TEST(TimeOptimal, EndSpeedsAreHonoured) {
     const Task task = task_with(kLine);
     const RobotModel model(task.robot);
     const Path path = Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15));
-    const JointPath along = [&](double s) {
-        const PathPoint pp = path.at(s);
-        JointPathPoint j;
-        j.q = inverse_kinematics(model, pp.p, Elbow::righty).q;
-        j.dq = joint_velocity(model, j.q, pp.dp).value;
-        j.ddq = joint_acceleration(model, j.q, j.dq, pp.ddp).value;
-        return j;
-    };
+    const JointPath along = cartesian_joint_path(model, path, Elbow::righty);
     TimeOptimalOptions o;
     o.v0 = 0.5;
     o.v1 = 1.0;

@@ -8,6 +8,7 @@
 
 #include "scarasim/kinematics.hpp"
 #include "scarasim/path.hpp"
+#include "scarasim/time_optimal.hpp"
 #include "scarasim/time_scaling.hpp"
 
 namespace scarasim {
@@ -25,6 +26,20 @@ struct CartesianMotion {
     TimeScaling scaling;  ///< distance = path length [m]
     Elbow elbow;
 };
+
+/// A point of the joint-space image of a Cartesian path, with the elbow held:
+///   q(s) by closed-form IK, q' = J^-1 p'(s), q'' = J^-1 (p''(s) - Jdot(q, q') q'),
+/// J^-1 damped near singularities. With a time scaling, qd = q' sd and qdd = q' sdd + q'' sd^2.
+struct CartesianJointPoint {
+    PathPoint tip;
+    JointPathPoint joint;
+    bool reachable = true;  ///< the IK with the held elbow succeeded
+    bool damped = false;    ///< damped least squares was needed
+};
+CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, Elbow elbow, double s);
+
+/// The same as a JointPath for the time-optimal profile; `model` and `path` must outlive it.
+JointPath cartesian_joint_path(const RobotModel& model, const Path& path, Elbow elbow);
 
 struct Segment {
     int index = 0;          ///< position in the task's motion list, from 0
