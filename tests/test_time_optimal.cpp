@@ -134,19 +134,27 @@ TEST(TimeOptimal, TimeConvergesAsTheGridIsRefined) {
     EXPECT_LT(std::abs(times.back() - times[times.size() - 2]) / times.back(), 1e-3);
 }
 
-TEST(TimeOptimal, FeedforwardSimulationStaysWithinSaturation) {
+// The commanded torque of feedforward and computed-torque control stays within the limits: the
+// planned torques are, and with the exact model the feedback adds almost nothing.
+TEST(TimeOptimal, SimulationStaysWithinSaturation) {
     const Planned p = plan(kLine);
-    const Controller ff(ControllerKind::feedforward, p.model, Vec2::Zero(), Vec2::Zero(), &p.trajectory, p.trajectory.start_q());
-    SimulationOptions o;
-    o.duration = p.trajectory.duration();
-    o.rate = 2000.0;
-    const SimulationResult r = simulate(p.model, ff, p.trajectory.start_q(), Vec2::Zero(), o);
-    ASSERT_TRUE(r.ok()) << r.error;
-    for (const SimRow& row : r.rows) {
-        const Vec2 commanded = ff.torque(row.t, row.q, row.qd);
-        ASSERT_LE(commanded.cwiseAbs().cwiseQuotient(*p.model.parameters().max_torque).maxCoeff(), 1.0 + 1e-6) << row.t;
+    for (ControllerKind kind : {ControllerKind::feedforward, ControllerKind::computed_torque}) {
+        SCOPED_TRACE(to_string(kind));
+        const Controller c(kind, p.model, Vec2(400, 400), Vec2(40, 40), &p.trajectory, p.trajectory.start_q());
+        SimulationOptions o;
+        o.duration = p.trajectory.duration();
+        o.rate = 2000.0;
+        o.rtol = 1e-10;
+        o.atol = 1e-12;
+        const SimulationResult r = simulate(p.model, c, p.trajectory.start_q(), Vec2::Zero(), o);
+        ASSERT_TRUE(r.ok()) << r.error;
+        double worst = 0.0;
+        for (const SimRow& row : r.rows)
+            worst = std::max(worst, c.torque(row.t, row.q, row.qd).cwiseAbs().cwiseQuotient(*p.model.parameters().max_torque).maxCoeff());
+        EXPECT_LE(worst, 1.0 + 1e-5);
+        EXPECT_GT(worst, 0.999);  // and the motors are used to the full
+        EXPECT_LT(r.max_e_xy, kind == ControllerKind::feedforward ? 1e-3 : 1e-6);
     }
-    EXPECT_LT(r.max_e_xy, 1e-3);  // open loop, and still on the path
 }
 
 TEST(TimeOptimal, EndSpeedsAreHonoured) {
