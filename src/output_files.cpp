@@ -81,38 +81,39 @@ std::string JsonWriter::quoted(const std::string& s) {
     return out + "\"";
 }
 
-JsonWriter& JsonWriter::begin_object(const std::string& key) {
+void JsonWriter::open(const std::string& key, char bracket) {
     if (depth_ > 0 || !first_.back()) prefix(key);
-    out_ << '{';
+    out_ << bracket;
     first_.push_back(true);
     ++depth_;
+}
+
+void JsonWriter::close(char bracket) {
+    --depth_;
+    const bool empty = first_.back();
+    first_.pop_back();
+    if (!empty) out_ << '\n' << std::string(static_cast<size_t>(2 * depth_), ' ');
+    out_ << bracket;
+    if (depth_ == 0) out_ << '\n';
+}
+
+JsonWriter& JsonWriter::begin_object(const std::string& key) {
+    open(key, '{');
     return *this;
 }
 
 JsonWriter& JsonWriter::end_object() {
-    --depth_;
-    const bool empty = first_.back();
-    first_.pop_back();
-    if (!empty) out_ << '\n' << std::string(static_cast<size_t>(2 * depth_), ' ');
-    out_ << '}';
-    if (depth_ == 0) out_ << '\n';
+    close('}');
     return *this;
 }
 
 JsonWriter& JsonWriter::begin_array(const std::string& key) {
-    prefix(key);
-    out_ << '[';
-    first_.push_back(true);
-    ++depth_;
+    open(key, '[');
     return *this;
 }
 
 JsonWriter& JsonWriter::end_array() {
-    --depth_;
-    const bool empty = first_.back();
-    first_.pop_back();
-    if (!empty) out_ << '\n' << std::string(static_cast<size_t>(2 * depth_), ' ');
-    out_ << ']';
+    close(']');
     return *this;
 }
 

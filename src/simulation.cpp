@@ -13,10 +13,13 @@ namespace scarasim {
 ArmOde::ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots)
     : plant_(plant), controller_(controller), limits_(joint_limit_roots) {}
 
-Vec2 ArmOde::applied_torque(double t, const Vec2& q, const Vec2& qd) const {
-    const Vec2 tau = controller_.torque(t, q, qd);
+Vec2 ArmOde::saturate(const Vec2& tau) const {
     const auto& max = plant_.parameters().max_torque;
     return max ? Vec2(tau.cwiseMax(-*max).cwiseMin(*max)) : tau;
+}
+
+Vec2 ArmOde::applied_torque(double t, const Vec2& q, const Vec2& qd) const {
+    return saturate(controller_.torque(t, q, qd));
 }
 
 void ArmOde::rhs(double t, const double* y, double* ydot) {
@@ -58,9 +61,9 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
         row.t = t;
         row.q = Vec2(y[0], y[1]);
         row.qd = Vec2(y[2], y[3]);
-        row.tau = ode.applied_torque(t, row.q, row.qd);
         const Vec2 commanded = controller.torque(t, row.q, row.qd);
-        if ((commanded - row.tau).cwiseAbs().maxCoeff() > 0.0) result.saturated = true;
+        row.tau = ode.saturate(commanded);
+        if (commanded != row.tau) result.saturated = true;
         row.qdd = forward_dynamics(plant, row.q, row.qd, row.tau);
         row.x = tip_position(plant, row.q);
         row.xd = jacobian(plant, row.q) * row.qd;

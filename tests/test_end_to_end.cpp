@@ -198,11 +198,10 @@ TEST_F(EndToEnd, MalformedTasksGiveExitTwoOrOneAndLeaveNoCsv) {
     };
     fs::create_directories(dir / "bad");
     for (const Case& c : cases) {
-        const fs::path task = write("bad/" + std::string(c.file), c.text);
+        write("bad/" + std::string(c.file), c.text);
         const std::string folder = std::string("out-") + c.file;
         // Run from the test folder so that the message shows the relative path as given.
         const Result r = scarasim("run " + quote("bad/" + std::string(c.file)) + " -o " + out(folder), dir);
-        (void)task;
         EXPECT_EQ(r.code, c.code) << c.file << ": " << r.out;
         EXPECT_NE(r.out.find(c.expected), std::string::npos) << c.file << ": " << r.out;
         EXPECT_FALSE(fs::exists(dir / folder / "plan.csv")) << c.file;

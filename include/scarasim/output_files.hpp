@@ -60,6 +60,8 @@ public:
 
 private:
     void prefix(const std::string& key);
+    void open(const std::string& key, char bracket);
+    void close(char bracket);
     static std::string quoted(const std::string& s);
     std::ostream& out_;
     std::vector<bool> first_{true};

@@ -24,6 +24,8 @@ public:
     void roots(double t, const double* y, double* g) override;
     /// The controller's torque clamped to the plant's max_torque [N m].
     Vec2 applied_torque(double t, const Vec2& q, const Vec2& qd) const;
+    /// tau clamped to the plant's max_torque [N m].
+    Vec2 saturate(const Vec2& tau) const;
 
 private:
     const RobotModel& plant_;
