@@ -103,7 +103,7 @@ struct IkGeometry {
 IkGeometry solve_geometry(const RobotModel& model, const Vec2& p) {
     const double l1 = model.l1(), l2 = model.l2();
     IkGeometry g{IkStatus::ok, p, 0.0, 0.0, 0.0};
-    const double cos_q2 = (p.squaredNorm() - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    const double cos_q2 = (p.squaredNorm() - model.link_lengths_squared()) * model.inverse_two_l1_l2();
     if (cos_q2 > 1.0 + kBoundaryTolerance) {
         g.reach = IkStatus::beyond_reach;
     } else if (cos_q2 < -1.0 - kBoundaryTolerance) {

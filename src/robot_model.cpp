@@ -85,6 +85,8 @@ RobotModel::RobotModel(const RobotParameters& parameters) : p_(validated(paramet
     d_ = i2 + m2 * lg2 * lg2;
     frictionless_ = p_.friction.viscous.isZero(0.0) && p_.friction.coulomb.isZero(0.0);
     gravity_free_ = p_.gravity.isZero(0.0);
+    l1_l2_squared_ = l1.length * l1.length + l2.length * l2.length;
+    inv_2l1l2_ = 1.0 / (2.0 * l1.length * l2.length);
 }
 
 }  // namespace scarasim

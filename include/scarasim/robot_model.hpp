@@ -66,6 +66,8 @@ public:
     double l2() const { return p_.links[1].length; }           ///< [m]
     double reach() const { return l1() + l2(); }               ///< outer workspace radius [m]
     double inner_radius() const { return std::abs(l1() - l2()); }  ///< inner workspace radius [m]
+    double link_lengths_squared() const { return l1_l2_squared_; }  ///< L1^2 + L2^2 [m^2]
+    double inverse_two_l1_l2() const { return inv_2l1l2_; }         ///< 1 / (2 L1 L2) [1/m^2]
     const Vec2& gravity() const { return p_.gravity; }         ///< [m/s^2]
     const Vec2& q_min() const { return p_.q_min; }             ///< [rad]
     const Vec2& q_max() const { return p_.q_max; }             ///< [rad]
@@ -83,6 +85,7 @@ private:
     CompositeLink link2_;
     double a_, c_, d_;
     bool frictionless_, gravity_free_;
+    double l1_l2_squared_, inv_2l1l2_;
 };
 
 }  // namespace scarasim
