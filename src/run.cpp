@@ -164,6 +164,10 @@ Planned plan_task(const Task& task, const RobotModel& model) {
     p.start_q = resolve_start(task, model);
     if (task.motion.empty()) return p;
     p.trajectory = plan_motion(task, model);
+    const double rows = p.trajectory->duration() * task.simulate.rate;
+    if (rows > kMaxOutputRows)
+        throw task.error("simulate.rate", "the plan lasts " + format_number(p.trajectory->duration()) + " s: at this rate " +
+                                              format_number(rows) + " rows, more than " + format_number(kMaxOutputRows));
     p.rows = sample_plan(*p.trajectory, model, task.simulate.rate);
     p.report = check_plan(*p.trajectory, p.rows, model, task.file);
     return p;

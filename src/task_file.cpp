@@ -417,9 +417,9 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
         throw InputError("simulate.duration", "missing; controller none needs a simulation duration [s]", file,
                          task.line_of("simulate"));
     const double rows = task.simulate.duration.value_or(0.0) * task.simulate.rate;
-    if (rows > 5e7)
-        throw InputError("simulate.rate", "duration x rate = " + format_number(rows) + " rows is more than 5e7", file,
-                         task.line_of("simulate.rate"));
+    if (rows > kMaxOutputRows)
+        throw InputError("simulate.rate", "duration x rate = " + format_number(rows) + " rows is more than " +
+                                              format_number(kMaxOutputRows), file, task.line_of("simulate.rate"));
     return task;
 }
 

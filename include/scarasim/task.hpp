@@ -42,6 +42,9 @@ struct MotionSpec {
     int grid = 1000;  ///< time_optimal: intervals of the path grid
 };
 
+/// The most rows a plan or simulation may have (about 600 MB of CSV).
+constexpr double kMaxOutputRows = 2.0e6;
+
 enum class ControllerKind { none, feedforward, pd, computed_torque };
 const char* to_string(ControllerKind kind);
 
