@@ -283,6 +283,9 @@ Trajectory plan_motion(const Task& task, const RobotModel& model) {
             continue;
         }
         const Elbow elbow = elbow_of(q, m.to.elbow);
+        if (m.to.elbow && *m.to.elbow != elbow)
+            throw TaskFailure(task.error(m.key + ".elbow", std::string("the arm is ") + to_string(elbow) + " here and a path of "
+                                                           "the tip keeps its elbow; change it with a joint move first").what());
         for (Path& path : cartesian_paths(task, m, tip_position(model, q))) {
             Segment leg = seg;
             const double length = path.length();

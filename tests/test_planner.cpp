@@ -226,6 +226,22 @@ motion:
     }
 }
 
+TEST(Planner, APathKeepsItsElbow) {
+    const Task task = yaml_task(R"(
+start: {xy: [0.40, 0.0], elbow: righty}
+motion: [{type: line, to: [0.3, 0.2], speed: 0.5, accel: 2.0, elbow: lefty}]
+)");
+    const RobotModel model(task.robot);
+    try {
+        plan_motion(task, model);
+        FAIL();
+    } catch (const TaskFailure& e) {
+        EXPECT_NE(std::string(e.what()).find("t.yaml:3: motion[0].elbow: the arm is righty"), std::string::npos) << e.what();
+    }
+    const Task same = yaml_task("start: {xy: [0.40, 0.0], elbow: righty}\nmotion: [{type: line, to: [0.3, 0.2], speed: 0.5, accel: 2.0, elbow: righty}]\n");
+    EXPECT_NO_THROW(plan_motion(same, RobotModel(same.robot)));
+}
+
 TEST(Planner, MissingTimingIsAnInputError) {
     const Task task = yaml_task("motion: [{type: line, to: [0.3, 0.2]}]\n");
     const RobotModel model(task.robot);
