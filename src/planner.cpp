@@ -239,7 +239,8 @@ Vec2 resolve_start(const Task& task, const RobotModel& model) {
 }
 
 Trajectory plan_motion(const Task& task, const RobotModel& model) {
-    Vec2 q = resolve_start(task, model);
+    const Vec2 start = resolve_start(task, model);
+    Vec2 q = start;
     std::vector<Segment> segments;
     for (size_t i = 0; i < task.motion.size(); ++i) {
         const MotionSpec& m = task.motion[i];
@@ -301,7 +302,7 @@ Trajectory plan_motion(const Task& task, const RobotModel& model) {
             q = inverse_kinematics(model, cart.path.end(), elbow).q;
         }
     }
-    return Trajectory(model, resolve_start(task, model), std::move(segments));
+    return Trajectory(model, start, std::move(segments));
 }
 
 std::vector<PlanRow> sample_plan(const Trajectory& trajectory, const RobotModel& model, double rate) {
