@@ -294,4 +294,47 @@ ConfigNode parse_ini(const std::string& text, const std::string& file) {
     return st.root;
 }
 
+std::string ini_key_of(const std::string& key) {
+    if (key.empty() || key[0] == '[') return key;
+    auto starts = [&](const std::string& prefix) { return key.rfind(prefix, 0) == 0; };
+    auto section = [](const std::string& name, const std::string& rest) {
+        return "[" + name + "]" + (rest.empty() ? std::string() : " " + rest);
+    };
+    auto numbered = [](const std::string& k, const std::string& prefix, size_t& number, std::string& rest) {
+        const size_t close = k.find(']', prefix.size());
+        if (close == std::string::npos) return false;
+        number = std::stoul(k.substr(prefix.size(), close - prefix.size())) + 1;
+        rest = close + 1 < k.size() && k[close + 1] == '.' ? k.substr(close + 2) : k.substr(close + 1);
+        return true;
+    };
+    // A robot map below `base` ("robot" or "simulate.controller_model"), its sections named by `name`.
+    auto robot_key = [&](const std::string& base, const std::string& name, const std::string& link) -> std::string {
+        std::string rest = key.size() > base.size() ? key.substr(base.size() + 1) : std::string();
+        size_t n = 0;
+        std::string tail;
+        if (rest.rfind("links[", 0) == 0 && numbered(rest, "links[", n, tail)) return section(link + std::to_string(n), tail);
+        if (rest == "links") return section(link + "1", "") + "/" + section(link + "2", "");
+        if (rest.rfind("friction.", 0) == 0) rest = rest.substr(9);
+        return section(name, rest);
+    };
+    size_t n = 0;
+    std::string rest;
+    if (starts("motion[") && numbered(key, "motion[", n, rest)) {
+        if (rest == "to.xy") rest = "to";
+        else if (rest == "to.q") rest = "to_q";
+        else if (rest == "to.elbow") rest = "elbow";
+        return section("motion." + std::to_string(n), rest);
+    }
+    if (starts("simulate.controller_model")) return robot_key("simulate.controller_model", "controller_model", "controller_link");
+    if (starts("robot")) return robot_key("robot", "robot", "link");
+    if (starts("simulate.gains.")) return section("simulate", key.substr(15));
+    if (starts("simulate.initial.")) return section("simulate", "initial_" + key.substr(17));
+    for (const char* s : {"simulate", "start", "output"}) {
+        const std::string name = s;
+        if (key == name) return section(name, "");
+        if (starts(name + ".")) return section(name, key.substr(name.size() + 1));
+    }
+    return key;
+}
+
 }  // namespace scarasim

@@ -248,6 +248,7 @@ Trajectory plan_motion(const Task& task, const RobotModel& model) {
         seg.index = static_cast<int>(i);
         seg.line = task.line_of(m.key);
         seg.type = m.type;
+        seg.key = task.display_key(m.key);
         if (m.type == "dwell") {
             if (!m.duration) throw task.error(m.key + ".duration", "a dwell needs a duration [s]");
             seg.motion = JointMotion{q, q, HoldProfile(*m.duration)};

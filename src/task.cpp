@@ -1,5 +1,6 @@
 #include "scarasim/task.hpp"
 
+#include "scarasim/config_tree.hpp"
 #include "scarasim/error.hpp"
 
 namespace scarasim {
@@ -39,7 +40,11 @@ int Task::line_of(const std::string& key) const {
 }
 
 InputError Task::error(const std::string& key, const std::string& message) const {
-    return InputError(key, message, file, line_of(key));
+    return InputError(display_key(key), message, file, line_of(key));
+}
+
+std::string Task::display_key(const std::string& key) const {
+    return format == TaskFormat::ini ? ini_key_of(key) : key;
 }
 
 }  // namespace scarasim

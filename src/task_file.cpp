@@ -424,8 +424,15 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
 }
 
 Task parse_task(const std::string& text, const std::string& file, TaskFormat format) {
-    const ConfigNode root = format == TaskFormat::yaml ? parse_yaml(text, file) : parse_ini(text, file);
-    return task_from_tree(root, file);
+    try {
+        const ConfigNode root = format == TaskFormat::yaml ? parse_yaml(text, file) : parse_ini(text, file);
+        Task task = task_from_tree(root, file);
+        task.format = format;
+        return task;
+    } catch (const InputError& e) {
+        if (format == TaskFormat::yaml) throw;
+        throw InputError(ini_key_of(e.key()), e.message(), e.file(), e.line());
+    }
 }
 
 Task load_task(const std::string& path) {

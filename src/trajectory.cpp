@@ -27,7 +27,7 @@ double Segment::duration() const {
 }
 
 std::string Segment::label() const {
-    return "motion[" + std::to_string(index) + "] (" + type + ")";
+    return (key.empty() ? "motion[" + std::to_string(index) + "]" : key) + " (" + type + ")";
 }
 
 Trajectory::Trajectory(const RobotModel& model, Vec2 start_q, std::vector<Segment> segments)

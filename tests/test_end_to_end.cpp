@@ -188,7 +188,7 @@ TEST_F(EndToEnd, MalformedTasksGiveExitTwoOrOneAndLeaveNoCsv) {
     const Case cases[] = {
         {"type.yaml", "simulate: {rate: [1, 2]}\nmotion: [{type: dwell, duration: 1}]\n", 2, "bad/type.yaml:1: simulate.rate"},
         {"unknown.yaml", "motion: [{type: dwell, duration: 1, speeed: 2}]\n", 2, "motion[0].speeed: unknown key"},
-        {"nan.ini", "[simulate]\nduration = nan\n", 2, "bad/nan.ini:2: simulate.duration"},
+        {"nan.ini", "[simulate]\nduration = nan\n", 2, "bad/nan.ini:2: [simulate] duration"},
         {"nomotion.yaml", "name: x\n", 2, "simulate.duration"},
         {"empty.yaml", "", 2, "empty"},
         {"garbage.yaml", std::string("\x89PNG\r\n\x1a\n\0\0\0\rIHDR", 16), 2, "not a text file"},

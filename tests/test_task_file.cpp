@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "scarasim/error.hpp"
+#include "scarasim/config_tree.hpp"
 #include "scarasim/task_file.hpp"
 
 namespace scarasim {
@@ -171,15 +172,38 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"Binary", TaskFormat::yaml, std::string("\x7f" "ELF\x02\x01\x01\0\0\0", 10), "not a text file", 0},
         Bad{"DuplicateKey", TaskFormat::yaml, "name: a\nname: b\n", "name", 2},
         Bad{"NameWithSlash", TaskFormat::yaml, "name: ../x\nsimulate: {duration: 1}\n", "name", 1},
-        Bad{"IniUnknownKey", TaskFormat::ini, "[robot]\npaylod = 3\n", "robot.paylod", 2},
+        Bad{"IniUnknownKey", TaskFormat::ini, "[robot]\npaylod = 3\n", "[robot] paylod", 2},
         Bad{"IniUnknownSection", TaskFormat::ini, "[simulation]\nrate = 10\n", "[simulation]", 1},
-        Bad{"IniBadNumber", TaskFormat::ini, "[simulate]\nduration = 1\nrate = 1O0\n", "simulate.rate", 3},
-        Bad{"IniDuplicate", TaskFormat::ini, "[simulate]\nduration = 1\nduration = 2\n", "simulate.duration", 3},
+        Bad{"IniBadNumber", TaskFormat::ini, "[simulate]\nduration = 1\nrate = 1O0\n", "[simulate] rate", 3},
+        Bad{"IniDuplicate", TaskFormat::ini, "[simulate]\nduration = 1\nduration = 2\n", "[simulate] duration", 3},
         Bad{"IniSyntax", TaskFormat::ini, "[simulate\nduration = 1\n", "INI syntax", 1},
         Bad{"IniEmpty", TaskFormat::ini, "\n; nothing\n", "empty", 0},
         Bad{"IniBinary", TaskFormat::ini, std::string("ab\0cd", 5), "not a text file", 0},
         Bad{"IniLinkThree", TaskFormat::ini, "[link1]\nmass = 1\n[link3]\nmass = 2\n", "link3", 3}),
     [](const ::testing::TestParamInfo<Bad>& info) { return std::string(info.param.name); });
+
+TEST(TaskFile, IniKeysAreShownAsTheIniFileWritesThem) {
+    EXPECT_EQ(ini_key_of("motion[2].speed"), "[motion.3] speed");
+    EXPECT_EQ(ini_key_of("motion[0].to.q"), "[motion.1] to_q");
+    EXPECT_EQ(ini_key_of("motion[0].to.elbow"), "[motion.1] elbow");
+    EXPECT_EQ(ini_key_of("motion[4]"), "[motion.5]");
+    EXPECT_EQ(ini_key_of("robot.links[1].mass"), "[link2] mass");
+    EXPECT_EQ(ini_key_of("robot.friction.viscous[0]"), "[robot] viscous[0]");
+    EXPECT_EQ(ini_key_of("robot.joint_limits[1]"), "[robot] joint_limits[1]");
+    EXPECT_EQ(ini_key_of("simulate.gains.kd"), "[simulate] kd");
+    EXPECT_EQ(ini_key_of("simulate.initial.qd"), "[simulate] initial_qd");
+    EXPECT_EQ(ini_key_of("simulate.controller_model.links[0].inertia"), "[controller_link1] inertia");
+    EXPECT_EQ(ini_key_of("simulate.controller_model.payload"), "[controller_model] payload");
+    EXPECT_EQ(ini_key_of("start.xy"), "[start] xy");
+    EXPECT_EQ(ini_key_of("name"), "name");
+    // In messages: validation of the robot, planning.
+    try {
+        parse_task("[link2]\nmass = -1\n[simulate]\nduration = 1\n", "v.ini", TaskFormat::ini);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "v.ini:2: [link2] mass: -1 must be > 0");
+    }
+}
 
 TEST(TaskFile, UnknownExtensionAndMissingFile) {
     EXPECT_THROW(load_task("task.json"), InputError);

@@ -28,4 +28,8 @@ ConfigNode parse_yaml(const std::string& text, const std::string& file);
 /// file and line on a syntax error, an unknown section or a key given twice.
 ConfigNode parse_ini(const std::string& text, const std::string& file);
 
+/// A key of the YAML layout as the INI form writes it: "motion[2].to.q" -> "[motion.3] to_q",
+/// "robot.links[1].mass" -> "[link2] mass", "simulate.gains.kp" -> "[simulate] kp".
+std::string ini_key_of(const std::string& yaml_key);
+
 }  // namespace scarasim

@@ -13,6 +13,8 @@
 
 namespace scarasim {
 
+enum class TaskFormat { yaml, ini };
+
 /// A pose given either as joint angles or as a tip point with an elbow configuration.
 struct PoseSpec {
     std::optional<Vec2> q;   ///< [rad]
@@ -73,6 +75,7 @@ struct OutputSpec {
 struct Task {
     std::string name = "task";
     std::string file;   ///< the task file it was read from ("" when built in code)
+    TaskFormat format = TaskFormat::yaml;  ///< how keys are shown in messages
     RobotParameters robot;
     PoseSpec start;
     Vec2 start_qd = Vec2::Zero();  ///< [rad/s]
@@ -83,8 +86,11 @@ struct Task {
 
     /// Line of `key` or of its nearest ancestor ("motion[2].to" -> "motion[2]" -> "motion"); 0 if unknown.
     int line_of(const std::string& key) const;
-    /// An InputError for `key`, placed at its file and line.
+    /// An InputError for `key`, placed at its file and line, the key shown as the file's format writes
+    /// it ("motion[2].speed" in YAML, "[motion.3] speed" in INI).
     InputError error(const std::string& key, const std::string& message) const;
+    /// `key` as the file's format writes it.
+    std::string display_key(const std::string& key) const;
 };
 
 }  // namespace scarasim

@@ -9,8 +9,6 @@
 
 namespace scarasim {
 
-enum class TaskFormat { yaml, ini };
-
 /// The format from the extension: .yaml/.yml or .ini; throws InputError otherwise.
 TaskFormat task_format_of(const std::string& path);
 

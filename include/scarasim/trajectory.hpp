@@ -45,12 +45,13 @@ struct Segment {
     int index = 0;          ///< position in the task's motion list, from 0
     int line = 0;           ///< line of its definition in the task file (0: unknown)
     std::string type;       ///< joint, line, arc, dwell, circle, rectangle, polyline, bezier
+    std::string key;        ///< its key as the task file writes it: "motion[2]" or "[motion.3]"
     double start_time = 0;  ///< [s]
     std::variant<JointMotion, CartesianMotion> motion;
 
     double duration() const;  ///< [s]
     double end_time() const { return start_time + duration(); }
-    std::string label() const;  ///< "motion[2] (line)"
+    std::string label() const;  ///< "motion[2] (line)", "[motion.3] (line)"
 };
 
 struct TrajectorySample {
