@@ -266,7 +266,7 @@ Trajectory plan_motion(const Task& task, const RobotModel& model) {
                 target = ik.q;
             }
             if (!within_joint_limits(model, target))
-                throw TaskFailure(task.error(m.key + ".to", "joint angles (" + format_number(rad_to_deg(target[0])) + ", " +
+                throw TaskFailure(task.error(m.key + (m.to.q ? ".to.q" : ".to"), "joint angles (" + format_number(rad_to_deg(target[0])) + ", " +
                                                                 format_number(rad_to_deg(target[1])) +
                                                                 ") deg are outside the joint limits").what());
             const Vec2 dq = target - q;
