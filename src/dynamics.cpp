@@ -6,11 +6,28 @@
 
 namespace scarasim {
 
+namespace {
+
+// M(q) and b(q, qd) from one sine and cosine of q2 (the kernels share it).
+struct InertialTerms {
+    double m11, m12, m22;  ///< [kg m^2]
+    Vec2 b;                ///< [N m]
+};
+
+InertialTerms inertial_terms(const RobotModel& model, double q2, const Vec2& qd) {
+    const SinCos t = sin_cos(q2);
+    const double cc = model.inertia_c() * t.c, h = model.inertia_c() * t.s;
+    return {model.inertia_a() + 2.0 * cc, model.inertia_d() + cc, model.inertia_d(),
+            Vec2(-h * qd[1] * (2.0 * qd[0] + qd[1]), h * qd[0] * qd[0])};
+}
+
+}  // namespace
+
 Mat2 mass_matrix(const RobotModel& model, const Vec2& q) {
-    const double cc = model.inertia_c() * sin_cos(q[1]).c;
+    const InertialTerms t = inertial_terms(model, q[1], Vec2::Zero());
     Mat2 m;
-    m << model.inertia_a() + 2.0 * cc, model.inertia_d() + cc,  //
-        model.inertia_d() + cc, model.inertia_d();
+    m << t.m11, t.m12,  //
+        t.m12, t.m22;
     return m;
 }
 
@@ -23,8 +40,7 @@ Mat2 coriolis_matrix(const RobotModel& model, const Vec2& q, const Vec2& qd) {
 }
 
 Vec2 coriolis_vector(const RobotModel& model, const Vec2& q, const Vec2& qd) {
-    const double h = model.inertia_c() * sin_cos(q[1]).s;
-    return Vec2(-h * qd[1] * (2.0 * qd[0] + qd[1]), h * qd[0] * qd[0]);
+    return inertial_terms(model, q[1], qd).b;
 }
 
 Vec2 gravity_torque(const RobotModel& model, const Vec2& q) {
@@ -49,23 +65,6 @@ Vec2 friction_torque(const RobotModel& model, const Vec2& qd) {
         if (f.coulomb[j] != 0.0) tau[j] += f.coulomb[j] * std::tanh(qd[j] / f.coulomb_smoothing);
     return tau;
 }
-
-namespace {
-
-// M(q) and b(q, qd) from one sine and cosine of q2 (the kernels share it).
-struct InertialTerms {
-    double m11, m12, m22;  ///< [kg m^2]
-    Vec2 b;                ///< [N m]
-};
-
-InertialTerms inertial_terms(const RobotModel& model, double q2, const Vec2& qd) {
-    const SinCos t = sin_cos(q2);
-    const double cc = model.inertia_c() * t.c, h = model.inertia_c() * t.s;
-    return {model.inertia_a() + 2.0 * cc, model.inertia_d() + cc, model.inertia_d(),
-            Vec2(-h * qd[1] * (2.0 * qd[0] + qd[1]), h * qd[0] * qd[0])};
-}
-
-}  // namespace
 
 Vec2 inverse_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
     const InertialTerms m = inertial_terms(model, q[1], qd);
