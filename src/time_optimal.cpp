@@ -141,6 +141,30 @@ Interval feasible_u(const ConstraintSet<Capacity>& pc, double x) {
     return u;
 }
 
+// The limit a motion sample uses most: the largest |value| / limit over torque, velocity and
+// acceleration (in that order on ties), and which.
+struct LimitUse {
+    double ratio = -1.0;
+    const char* kind = "";
+    int joint = -1;
+};
+
+LimitUse most_used_limit(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
+    const RobotParameters& p = model.parameters();
+    LimitUse use;
+    auto consider = [&](const std::optional<Vec2>& limit, const Vec2& value, const char* kind) {
+        if (!limit) return;
+        for (int j = 0; j < 2; ++j) {
+            const double r = std::abs(value[j]) / (*limit)[j];
+            if (r > use.ratio) use = {r, kind, j};
+        }
+    };
+    if (p.max_torque) consider(p.max_torque, inverse_dynamics(model, q, qd, qdd), "torque");
+    consider(p.max_velocity, qd, "velocity");
+    consider(p.max_acceleration, qdd, "acceleration");
+    return use;
+}
+
 }  // namespace
 
 TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath& path, double length,
@@ -174,10 +198,7 @@ TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath&
                 const ScalarState st = at(t_[i] + frac * (t_[i + 1] - t_[i]));
                 const JointPathPoint jp = path(st.s);
                 const Vec2 qd = jp.dq * st.sd, qdd = jp.dq * st.sdd + jp.ddq * st.sd * st.sd;
-                if (p.max_velocity) worst = std::max(worst, qd.cwiseAbs().cwiseQuotient(*p.max_velocity).maxCoeff());
-                if (p.max_acceleration) worst = std::max(worst, qdd.cwiseAbs().cwiseQuotient(*p.max_acceleration).maxCoeff());
-                if (p.max_torque)
-                    worst = std::max(worst, inverse_dynamics(model, jp.q, qd, qdd).cwiseAbs().cwiseQuotient(*p.max_torque).maxCoeff());
+                worst = std::max(worst, most_used_limit(model, jp.q, qd, qdd).ratio);
             }
         }
         const bool hint_settled = !viscous || pass >= 2;
@@ -270,21 +291,8 @@ void TimeOptimalProfile::solve(const RobotModel& model, const JointPath& path, c
                 if (jp.dq[j] != 0.0) ph.sd_velocity = std::min(ph.sd_velocity, (*rp.max_velocity)[j] * scale / std::abs(jp.dq[j]));
         ph.sd_dynamic = std::sqrt(std::max(own[i].hi, 0.0));
         ph.sd_controllable = std::sqrt(std::max(k[i].hi, 0.0));
-        const Vec2 qd = jp.dq * ph.sd, qdd = jp.dq * u_[i] + jp.ddq * x_[i];
-        double best = -1.0;
-        auto consider = [&](const std::optional<Vec2>& limit, const Vec2& value, const char* what) {
-            if (!limit) return;
-            for (int j = 0; j < 2; ++j) {
-                const double r = std::abs(value[j]) / (*limit)[j];
-                if (r > best) {
-                    best = r;
-                    ph.binding = std::string(what) + " " + std::to_string(j + 1);
-                }
-            }
-        };
-        consider(rp.max_torque, inverse_dynamics(model, jp.q, qd, qdd), "torque");
-        consider(rp.max_velocity, qd, "velocity");
-        consider(rp.max_acceleration, qdd, "acceleration");
+        const LimitUse use = most_used_limit(model, jp.q, jp.dq * ph.sd, jp.dq * u_[i] + jp.ddq * x_[i]);
+        if (use.joint >= 0) ph.binding = std::string(use.kind) + " " + std::to_string(use.joint + 1);
     }
 }
 
