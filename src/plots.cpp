@@ -196,8 +196,8 @@ struct Renderer {
         reset_frame(s);
     }
 
-    void envelope() {
-        output("envelope.png", "pngcairo size 1100,900 enhanced font 'sans,11'");
+    void envelope(const std::string& name = "envelope.png") {
+        output(name, "pngcairo size 1100,900 enhanced font 'sans,11'");
         xy_frame(s, *in.model, "work envelope of " + in.model->parameters().name);
         s << kEnvelopePalette << "plot " << envelope_layers(true) << "\n";
         reset_frame(s);
@@ -378,14 +378,10 @@ void render_run_plots(const PlotInput& input, const std::string& dir) {
 void render_envelope_plot(const RobotModel& model, const std::string& png_path) {
     PlotInput input;
     input.model = &model;
-    fs::path path(png_path);
+    const fs::path path(png_path);
     Renderer r{input, {}, {}, path.parent_path().empty() ? fs::path(".") : path.parent_path()};
     envelope_data(r.s, model);
-    const std::string final_path = path.string();
-    r.outputs.emplace_back(final_path + ".tmp", final_path);
-    r.s << "set terminal pngcairo size 1100,900 enhanced font 'sans,11'\nset output " << gp_quote(final_path + ".tmp") << "\n";
-    xy_frame(r.s, model, "work envelope of " + model.parameters().name);
-    r.s << kEnvelopePalette << "plot " << envelope_layers(true) << "\n";
+    r.envelope(path.filename().string());
     r.run();
 }
 
