@@ -53,8 +53,9 @@ TrajectorySample Trajectory::sample_segment(size_t index, double tau) const {
         out.qd = dq * s.sd;
         out.qdd = dq * s.sdd;
         out.x = tip_position(model_, out.q);
-        out.xd = jacobian(model_, out.q) * out.qd;
-        out.xdd = jacobian(model_, out.q) * out.qdd + jacobian_derivative(model_, out.q, out.qd) * out.qd;
+        const Mat2 j = jacobian(model_, out.q);
+        out.xd = j * out.qd;
+        out.xdd = j * out.qdd + jacobian_derivative(model_, out.q, out.qd) * out.qd;
         return out;
     }
     const auto& cart = std::get<CartesianMotion>(segment.motion);
