@@ -2,6 +2,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(bench_kernels bench_kernels.cpp)
 target_link_libraries(bench_kernels PRIVATE scarasim_lib benchmark::benchmark)
+target_compile_definitions(bench_kernels PRIVATE SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 find_package(orocos_kdl QUIET)
 if(orocos_kdl_FOUND)

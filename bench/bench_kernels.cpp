@@ -107,6 +107,26 @@ void BM_OdeRhs_ComputedTorqueOnALine(benchmark::State& s) {
     });
 }
 
+// configs/free_swing.yaml in-process: 10 s of the free swing at rtol 1e-10 (Adams), 1001 rows.
+void BM_SimulateFreeSwing10s(benchmark::State& s) {
+    const Task task = load_task(SCARASIM_SOURCE_DIR "/configs/free_swing.yaml");
+    const RobotModel model(task.robot);
+    const Controller none(ControllerKind::none, model, Vec2::Zero(), Vec2::Zero(), nullptr, Vec2::Zero());
+    SimulationOptions options;
+    options.duration = *task.simulate.duration;
+    options.rate = task.simulate.rate;
+    options.rtol = task.simulate.rtol;
+    options.atol = task.simulate.atol;
+    options.method = CvodeIntegrator::Method::adams;
+    long steps = 0;
+    for (auto _ : s) {
+        const SimulationResult result = simulate(model, none, deg_to_rad(Vec2(18, 18)), Vec2::Zero(), options);
+        steps = result.stats.steps;
+        benchmark::DoNotOptimize(result.rows.back().q[0]);
+    }
+    s.counters["steps"] = static_cast<double>(steps);
+}
+
 // Time-optimal scaling of a 300 mm line at 1000 grid intervals (the cycle of configs/cycle_3kg.yaml).
 void BM_TimeOptimalLine300mm(benchmark::State& s) {
     RobotParameters p = *find_preset("irb910sc-0.55");
@@ -131,6 +151,7 @@ BENCHMARK(BM_InverseDynamics);
 BENCHMARK(BM_ForwardDynamics);
 BENCHMARK(BM_OdeRhs_FreeMotion);
 BENCHMARK(BM_OdeRhs_ComputedTorqueOnALine);
+BENCHMARK(BM_SimulateFreeSwing10s)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeOptimalLine300mm)->Unit(benchmark::kMillisecond);
 
 }  // namespace
