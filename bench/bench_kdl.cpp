@@ -19,6 +19,7 @@
 #include "scarasim/dynamics.hpp"
 #include "scarasim/kinematics.hpp"
 #include "scarasim/presets.hpp"
+#include "scarasim/simulation.hpp"
 
 namespace {
 
@@ -173,6 +174,33 @@ void BM_ForwardDynamics_kdl(benchmark::State& st) {
     });
 }
 
+// The right-hand side y' = f(y) that CVODE calls, y = (q, qd), with no torque: scarasim's ArmOde
+// (controller "none", saturation, forward dynamics) against KDL's forward dynamics packed the same way.
+void BM_OdeRhs_scarasim(benchmark::State& st) {
+    const auto& s = setup();
+    const Controller none(ControllerKind::none, s.model, Vec2::Zero(), Vec2::Zero(), nullptr, Vec2::Zero());
+    ArmOde ode(s.model, none, true);
+    double ydot[4];
+    loop(st, [&](size_t i) {
+        const double y[4] = {s.q[i][0], s.q[i][1], s.qd[i][0], s.qd[i][1]};
+        ode.rhs(0.0, y, ydot);
+        benchmark::DoNotOptimize(ydot);
+    });
+}
+void BM_OdeRhs_kdl(benchmark::State& st) {
+    auto& s = const_cast<Setup&>(setup());
+    KDL::JntArray q(2), qd(2), t(2), a(2);
+    KDL::Wrenches none(2, KDL::Wrench::Zero());
+    double ydot[4];
+    loop(st, [&](size_t i) {
+        const double y[4] = {s.q[i][0], s.q[i][1], s.qd[i][0], s.qd[i][1]};
+        q(0) = y[0], q(1) = y[1], qd(0) = y[2], qd(1) = y[3];
+        s.fd.CartToJnt(q, qd, t, none, a);
+        ydot[0] = y[2], ydot[1] = y[3], ydot[2] = a(0), ydot[3] = a(1);
+        benchmark::DoNotOptimize(ydot);
+    });
+}
+
 // IK over the same reachable targets (FK of random in-limit poses); a failure is a target for which no
 // returned solution lies within 1e-9 m of it (and, for scarasim, inside the joint limits).
 void BM_Ik_scarasim_closed_form(benchmark::State& st) {
@@ -217,6 +245,8 @@ BENCHMARK(BM_InverseDynamics_scarasim);
 BENCHMARK(BM_InverseDynamics_kdl);
 BENCHMARK(BM_ForwardDynamics_scarasim);
 BENCHMARK(BM_ForwardDynamics_kdl);
+BENCHMARK(BM_OdeRhs_scarasim);
+BENCHMARK(BM_OdeRhs_kdl);
 BENCHMARK(BM_Ik_scarasim_closed_form);
 BENCHMARK(BM_Ik_scarasim_numerical);
 BENCHMARK(BM_Ik_kdl_lma);

@@ -9,10 +9,10 @@
 namespace scarasim {
 
 ArmPose forward_kinematics(const RobotModel& model, const Vec2& q) {
-    const auto [a, b] = sin_cos2(q[0], q[0] + q[1]);
+    const UnitVectors2 u = unit_vectors(q[0], q[0] + q[1]);
     ArmPose pose;
-    pose.elbow = model.l1() * Vec2(a.c, a.s);
-    pose.tip = pose.elbow + model.l2() * Vec2(b.c, b.s);
+    pose.elbow = model.l1() * u.a;
+    pose.tip = pose.elbow + model.l2() * u.b;
     return pose;
 }
 

@@ -43,6 +43,17 @@ TEST(Trig, TwoLaneVersionIsBitwiseEqualToTwoCalls) {
     }
 }
 
+TEST(Trig, UnitVectorsHoldTheSameValues) {
+    test::Sampler sampler(23);
+    for (int i = 0; i < 100000; ++i) {
+        const double a = sampler.uniform(-60.0, 60.0), b = i % 100 == 0 ? -3e5 : sampler.uniform(-60.0, 60.0);
+        const UnitVectors2 u = unit_vectors(a, b);
+        const SinCos x = sin_cos(a), y = sin_cos(b);
+        ASSERT_TRUE(u.a == Vec2(x.c, x.s) && u.b == Vec2(y.c, y.s)) << a << " " << b;
+    }
+    EXPECT_TRUE(std::isnan(unit_vectors(0.5, std::numeric_limits<double>::quiet_NaN()).b.x()));
+}
+
 TEST(Trig, QuadrantBoundariesAndFallback) {
     for (int k = -8; k <= 8; ++k) {
         const double x = k * kPi / 4.0;

@@ -6,10 +6,10 @@
 
 #include <cmath>
 
+#include "scarasim/types.hpp"
+
 #if defined(__SSE2__)
 #include <emmintrin.h>
-
-#include <initializer_list>
 #endif
 
 namespace scarasim {
@@ -19,26 +19,46 @@ struct SinCos {
     double c;  ///< cos x
 };
 
-/// sin and cos by Cody–Waite reduction x = k pi/2 + r (pi/2 split in three parts, the first two with
-/// 33 significant bits so k * part is exact), then Taylor polynomials on |r| <= pi/4 to the terms
-/// r^17 (sin) and r^18 (cos), whose truncation error is below 5e-17, and the quadrant k mod 4.
+/// Minimax polynomials on |r| <= pi/4 (fitted by scripts/fit_sin_cos.py, Remez exchange in 50 digits):
+/// sin r = r + r z S(z), cos r = 1 + z (-1/2 + z C(z)), z = r^2, with relative errors 2^-58 and 2^-64.
+namespace sin_cos_detail {
+inline constexpr double s1 = -0x1.5555555555549p-3, s2 = 0x1.111111110f881p-7, s3 = -0x1.a01a019c126bfp-13,
+                 s4 = 0x1.71de3578752d0p-19, s5 = -0x1.ae5e66d585d95p-26, s6 = 0x1.5d932f7839ebep-33;
+inline constexpr double c1 = 0x1.555555555554bp-5, c2 = -0x1.6c16c16c14f91p-10, c3 = 0x1.a01a019c844f4p-16,
+                 c4 = -0x1.27e4f7eac4b49p-22, c5 = 0x1.1ee9d7b4df119p-29, c6 = -0x1.8fa49a06094c6p-37;
+inline constexpr double two_over_pi = 0.6366197723675814;
+// pi/2 in three parts, the first two with 33 significant bits so that k * part is exact.
+inline constexpr double pio2_hi = 1.5707963267341256;      // 0x1.921fb544p+0
+inline constexpr double pio2_mid = 6.077100506303966e-11;  // 0x1.0b4611a6p-34
+inline constexpr double pio2_lo = 2.0222662487959506e-21;
+inline constexpr double round_magic = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
+inline constexpr double one = 1.0, minus_half = -0.5, minus_zero = -0.0, limit = 1.0e5;
+#if defined(__SSE2__)
+/// The constant c in both lanes, read from memory: GCC builds a constant _mm_set1_pd by a load and a
+/// shuffle each time, while this (not const, so not folded) is an operand of mulpd or addpd itself.
+template <const double& c>
+struct Lanes {
+    static inline __m128d value = {c, c};
+};
+template <const double& c>
+inline __m128d lanes() {
+    return Lanes<c>::value;
+}
+#endif
+}  // namespace sin_cos_detail
+
+/// sin and cos by Cody–Waite reduction x = k pi/2 + r, the polynomials above in Estrin's scheme (pairs
+/// of terms first: a shorter dependency chain than Horner's), and the quadrant k mod 4.
 inline SinCos sin_cos(double x) {
-    if (!(std::abs(x) < 1.0e5)) return {std::sin(x), std::cos(x)};
-    constexpr double two_over_pi = 0.6366197723675814;
-    constexpr double pio2_hi = 1.5707963267341256;      // 0x1.921fb544p+0
-    constexpr double pio2_mid = 6.077100506303966e-11;  // 0x1.0b4611a6p-34
-    constexpr double pio2_lo = 2.0222662487959506e-21;
-    constexpr double round_magic = 6755399441055744.0;  // 1.5 * 2^52: adding it rounds to an integer
+    using namespace sin_cos_detail;
+    if (!(std::abs(x) < limit)) return {std::sin(x), std::cos(x)};
     const double k = (x * two_over_pi + round_magic) - round_magic;
     const double r = ((x - k * pio2_hi) - k * pio2_mid) - k * pio2_lo;
-    const double z = r * r;
-    // 1/n! for the odd (sin) and even (cos) terms.
-    const double s = r + r * z * (-1.0 / 6 + z * (1.0 / 120 + z * (-1.0 / 5040 + z * (1.0 / 362880 +
-                     z * (-1.0 / 39916800 + z * (1.0 / 6227020800 + z * (-1.0 / 1307674368000 +
-                     z * (1.0 / 355687428096000))))))));
-    const double c = 1.0 + z * (-0.5 + z * (1.0 / 24 + z * (-1.0 / 720 + z * (1.0 / 40320 +
-                     z * (-1.0 / 3628800 + z * (1.0 / 479001600 + z * (-1.0 / 87178291200 +
-                     z * (1.0 / 20922789888000 + z * (-1.0 / 6402373705728000)))))))));
+    const double z = r * r, z2 = z * z, z4 = z2 * z2;
+    const double sp = ((s1 + z * s2) + z2 * (s3 + z * s4)) + z4 * (s5 + z * s6);
+    const double cp = ((c1 + z * c2) + z2 * (c3 + z * c4)) + z4 * (c5 + z * c6);
+    const double s = r + (r * z) * sp;
+    const double c = 1.0 + z * (-0.5 + z * cp);
     switch (static_cast<long>(k) & 3) {
         case 0: return {s, c};
         case 1: return {c, -s};
@@ -46,6 +66,43 @@ inline SinCos sin_cos(double x) {
         default: return {-c, s};
     }
 }
+
+#if defined(__SSE2__)
+namespace sin_cos_detail {
+/// True when both lanes of x are below 1e5 in magnitude (NaN is not).
+inline bool in_range(__m128d x) {
+    return _mm_movemask_pd(_mm_cmplt_pd(_mm_andnot_pd(lanes<minus_zero>(), x), lanes<limit>())) == 3;
+}
+
+/// sin and cos of both lanes of x (each in_range): sin_cos's computation, lane by lane.
+inline void sin_cos_lanes(__m128d x, __m128d& sin_x, __m128d& cos_x) {
+    const auto add = [](__m128d u, __m128d v) { return _mm_add_pd(u, v); };
+    const auto mul = [](__m128d u, __m128d v) { return _mm_mul_pd(u, v); };
+    const __m128d shifted = add(mul(x, lanes<two_over_pi>()), lanes<round_magic>());  // k in its low bits
+    const __m128d k = _mm_sub_pd(shifted, lanes<round_magic>());
+    __m128d r = _mm_sub_pd(x, mul(k, lanes<pio2_hi>()));
+    r = _mm_sub_pd(r, mul(k, lanes<pio2_mid>()));
+    r = _mm_sub_pd(r, mul(k, lanes<pio2_lo>()));
+    const __m128d z = mul(r, r), z2 = mul(z, z), z4 = mul(z2, z2);
+    const __m128d sp = add(add(add(lanes<s1>(), mul(z, lanes<s2>())), mul(z2, add(lanes<s3>(), mul(z, lanes<s4>())))),
+                           mul(z4, add(lanes<s5>(), mul(z, lanes<s6>()))));
+    const __m128d cp = add(add(add(lanes<c1>(), mul(z, lanes<c2>())), mul(z2, add(lanes<c3>(), mul(z, lanes<c4>())))),
+                           mul(z4, add(lanes<c5>(), mul(z, lanes<c6>()))));
+    const __m128d s = add(r, mul(mul(r, z), sp));
+    const __m128d c = add(lanes<one>(), mul(z, add(lanes<minus_half>(), mul(z, cp))));
+    // Quadrant k mod 4 per lane as 64-bit masks: odd quadrants swap, 2 and 3 negate sin, 1 and 2 cos.
+    const __m128i q = _mm_shuffle_epi32(_mm_castpd_si128(shifted), _MM_SHUFFLE(2, 2, 0, 0));
+    const __m128i one_bit = _mm_set1_epi32(1), two_bit = _mm_set1_epi32(2);
+    const __m128d swap = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(q, one_bit), one_bit));
+    const __m128d neg_s = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(q, two_bit), two_bit));
+    const __m128d neg_c =
+        _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(_mm_add_epi32(q, one_bit), two_bit), two_bit));
+    const __m128d sign = lanes<minus_zero>();
+    sin_x = _mm_xor_pd(_mm_or_pd(_mm_andnot_pd(swap, s), _mm_and_pd(swap, c)), _mm_and_pd(neg_s, sign));
+    cos_x = _mm_xor_pd(_mm_or_pd(_mm_andnot_pd(swap, c), _mm_and_pd(swap, s)), _mm_and_pd(neg_c, sign));
+}
+}  // namespace sin_cos_detail
+#endif
 
 /// sin and cos of two angles at once: the same computation as sin_cos, on both SSE2 lanes where the
 /// target has them (every x86-64), else one after the other. Bitwise equal to two sin_cos calls.
@@ -55,46 +112,39 @@ struct SinCos2 {
 
 inline SinCos2 sin_cos2(double a, double b) {
 #if defined(__SSE2__)
-    if (!(std::abs(a) < 1.0e5) || !(std::abs(b) < 1.0e5)) return {sin_cos(a), sin_cos(b)};
     const __m128d x = _mm_set_pd(b, a);
-    const __m128d magic = _mm_set1_pd(6755399441055744.0);
-    const __m128d k = _mm_sub_pd(_mm_add_pd(_mm_mul_pd(x, _mm_set1_pd(0.6366197723675814)), magic), magic);
-    __m128d r = _mm_sub_pd(x, _mm_mul_pd(k, _mm_set1_pd(1.5707963267341256)));
-    r = _mm_sub_pd(r, _mm_mul_pd(k, _mm_set1_pd(6.077100506303966e-11)));
-    r = _mm_sub_pd(r, _mm_mul_pd(k, _mm_set1_pd(2.0222662487959506e-21)));
-    const __m128d z = _mm_mul_pd(r, r);
-    auto madd = [](__m128d acc, __m128d zz, double coefficient) {  // coefficient + zz * acc
-        return _mm_add_pd(_mm_set1_pd(coefficient), _mm_mul_pd(zz, acc));
-    };
-    __m128d sp = _mm_set1_pd(1.0 / 355687428096000);
-    for (double coefficient : {-1.0 / 1307674368000, 1.0 / 6227020800, -1.0 / 39916800, 1.0 / 362880,
-                               -1.0 / 5040, 1.0 / 120, -1.0 / 6})
-        sp = madd(sp, z, coefficient);
-    __m128d cp = _mm_set1_pd(-1.0 / 6402373705728000);
-    for (double coefficient : {1.0 / 20922789888000, -1.0 / 87178291200, 1.0 / 479001600, -1.0 / 3628800,
-                               1.0 / 40320, -1.0 / 720, 1.0 / 24, -0.5})
-        cp = madd(cp, z, coefficient);
-    const __m128d s = _mm_add_pd(r, _mm_mul_pd(_mm_mul_pd(r, z), sp));
-    const __m128d c = _mm_add_pd(_mm_set1_pd(1.0), _mm_mul_pd(z, cp));
-    // Quadrant k mod 4 per lane as 64-bit masks: odd quadrants swap, 2 and 3 negate sin, 1 and 2 cos.
-    const __m128i q32 = _mm_cvtpd_epi32(k);                          // [k0, k1, 0, 0]
-    const __m128i q = _mm_shuffle_epi32(q32, _MM_SHUFFLE(1, 1, 0, 0));  // each k in one 64-bit lane
-    const __m128i one = _mm_set1_epi32(1), two = _mm_set1_epi32(2);
-    const __m128d swap = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(q, one), one));
-    const __m128d neg_s = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(q, two), two));
-    const __m128d neg_c = _mm_castsi128_pd(_mm_cmpeq_epi32(_mm_and_si128(_mm_add_epi32(q, one), two), two));
-    const __m128d sign = _mm_set1_pd(-0.0);
-    __m128d out_s = _mm_or_pd(_mm_andnot_pd(swap, s), _mm_and_pd(swap, c));
-    __m128d out_c = _mm_or_pd(_mm_andnot_pd(swap, c), _mm_and_pd(swap, s));
-    out_s = _mm_xor_pd(out_s, _mm_and_pd(neg_s, sign));
-    out_c = _mm_xor_pd(out_c, _mm_and_pd(neg_c, sign));
-    alignas(16) double rs[2], rc[2];
-    _mm_store_pd(rs, out_s);
-    _mm_store_pd(rc, out_c);
-    return {{rs[0], rc[0]}, {rs[1], rc[1]}};
-#else
-    return {sin_cos(a), sin_cos(b)};
+    if (sin_cos_detail::in_range(x)) {
+        __m128d s, c;
+        sin_cos_detail::sin_cos_lanes(x, s, c);
+        alignas(16) double sv[2], cv[2];
+        _mm_store_pd(sv, s);
+        _mm_store_pd(cv, c);
+        return {{sv[0], cv[0]}, {sv[1], cv[1]}};
+    }
 #endif
+    return {sin_cos(a), sin_cos(b)};
+}
+
+/// The unit vectors (cos a, sin a) and (cos b, sin b), e.g. the directions of the two links; the
+/// values of sin_cos2, with no scalar round trip between the lanes and the vectors.
+struct UnitVectors2 {
+    Vec2 a, b;
+};
+
+inline UnitVectors2 unit_vectors(double a, double b) {
+#if defined(__SSE2__)
+    const __m128d x = _mm_set_pd(b, a);
+    if (sin_cos_detail::in_range(x)) {
+        __m128d s, c;
+        sin_cos_detail::sin_cos_lanes(x, s, c);
+        UnitVectors2 u;
+        _mm_storeu_pd(u.a.data(), _mm_unpacklo_pd(c, s));
+        _mm_storeu_pd(u.b.data(), _mm_unpackhi_pd(c, s));
+        return u;
+    }
+#endif
+    const SinCos sa = sin_cos(a), sb = sin_cos(b);
+    return {Vec2(sa.c, sa.s), Vec2(sb.c, sb.s)};
 }
 
 /// atan2(y, x) in (-pi, pi]: a = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; for a > tan(pi/12) the
