@@ -125,6 +125,7 @@ void BM_SimulateFreeSwing10s(benchmark::State& s) {
         benchmark::DoNotOptimize(result.rows.back().q[0]);
     }
     s.counters["steps"] = static_cast<double>(steps);
+    s.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // Time-optimal scaling of a 300 mm line at 1000 grid intervals (the cycle of configs/cycle_3kg.yaml).

@@ -6,6 +6,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -123,6 +124,47 @@ void install(N_Vector v) {
 
 }  // namespace small_vector
 
+// The Newton iteration solves (I - gamma J) x = b with the matrix CVODE assembles in a SUNDenseMatrix.
+// For a fixed small size N, Eigen's fixed-size LU with partial pivoting factors it (the algorithm of
+// SUNDIALS' dense solver, without its loops over a run-time size and column pointers).
+template <int N>
+struct SmallDenseSolver {
+    using Matrix = Eigen::Matrix<double, N, N>;
+    using Vector = Eigen::Matrix<double, N, 1>;
+    Eigen::PartialPivLU<Matrix> lu;
+
+    static SmallDenseSolver& of(SUNLinearSolver s) { return *static_cast<SmallDenseSolver*>(s->content); }
+    static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+    static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+    static int setup(SUNLinearSolver s, SUNMatrix a) {
+        SmallDenseSolver& self = of(s);
+        self.lu.compute(Eigen::Map<const Matrix>(SM_DATA_D(a)));  // column-major, as SUNDIALS stores it
+        const auto pivots = self.lu.matrixLU().diagonal().array();
+        return (pivots != 0.0).all() ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;  // > 0: CVODE retries, smaller h
+    }
+    static int solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, double) {
+        Eigen::Map<Vector>(N_VGetArrayPointer(x)) = of(s).lu.solve(Eigen::Map<const Vector>(N_VGetArrayPointer(b)));
+        return SUNLS_SUCCESS;
+    }
+    static int free(SUNLinearSolver s) {
+        delete &of(s);
+        s->content = nullptr;
+        SUNLinSolFreeEmpty(s);
+        return SUNLS_SUCCESS;
+    }
+
+    static SUNLinearSolver create(SUNContext context) {
+        SUNLinearSolver s = check_pointer(SUNLinSolNewEmpty(context), "SUNLinSolNewEmpty");
+        s->content = new SmallDenseSolver;
+        s->ops->gettype = &type;
+        s->ops->getid = &id;
+        s->ops->setup = &setup;
+        s->ops->solve = &solve;
+        s->ops->free = &free;
+        return s;
+    }
+};
+
 }  // namespace
 
 struct CvodeIntegrator::Impl {
@@ -165,7 +207,9 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, Method method, double rtol, 
     impl_->y.reset(check_pointer(N_VNew_Serial(n, context), "N_VNew_Serial"));
     small_vector::install(impl_->y.get());
     impl_->matrix.reset(check_pointer(SUNDenseMatrix(n, n, context), "SUNDenseMatrix"));
-    impl_->solver.reset(check_pointer(SUNLinSol_Dense(impl_->y.get(), impl_->matrix.get(), context), "SUNLinSol_Dense"));
+    impl_->solver.reset(n == 4 ? SmallDenseSolver<4>::create(context)
+                               : check_pointer(SUNLinSol_Dense(impl_->y.get(), impl_->matrix.get(), context),
+                                               "SUNLinSol_Dense"));
 }
 
 CvodeIntegrator::~CvodeIntegrator() = default;
