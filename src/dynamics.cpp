@@ -86,12 +86,10 @@ double kinetic_energy(const RobotModel& model, const Vec2& q, const Vec2& qd) {
 
 double potential_energy(const RobotModel& model, const Vec2& q) {
     const Vec2& g = model.gravity();
-    const double q12 = q[0] + q[1];
-    const Vec2 u1(std::cos(q[0]), std::sin(q[0]));
-    const Vec2 u12(std::cos(q12), std::sin(q12));
+    const UnitVectors2 u = unit_vectors(q[0], q[0] + q[1]);
     const CompositeLink& l2 = model.link2_with_payload();
-    const Vec2 com1 = model.link(0).com * u1;
-    const Vec2 com2 = model.l1() * u1 + l2.com * u12;
+    const Vec2 com1 = model.link(0).com * u.a;
+    const Vec2 com2 = model.l1() * u.a + l2.com * u.b;
     return -(model.link(0).mass * com1.dot(g) + l2.mass * com2.dot(g));
 }
 
