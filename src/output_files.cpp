@@ -31,8 +31,13 @@ void AtomicFile::commit() {
     committed_ = true;
 }
 
+namespace {
+constexpr size_t kBlock = 1 << 16;  // [bytes] written at once: fewer stream calls and system calls
+}  // namespace
+
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns)
     : file_(path), columns_(columns.size()) {
+    pending_.reserve(kBlock + 4096);
     for (size_t i = 0; i < columns.size(); ++i) file_.stream() << (i ? "," : "") << columns[i];
     file_.stream() << '\n';
 }
@@ -41,15 +46,24 @@ void CsvWriter::row(std::initializer_list<double> values) { row(std::vector<doub
 
 void CsvWriter::row(const std::vector<double>& values) {
     if (values.size() != columns_) throw std::logic_error("CSV row has the wrong number of values");
-    line_.clear();
     char buffer[32];
     for (size_t i = 0; i < values.size(); ++i) {
-        if (i) line_ += ',';
+        if (i) pending_ += ',';
         const auto r = std::to_chars(buffer, buffer + sizeof buffer, values[i]);
-        line_.append(buffer, r.ptr);
+        pending_.append(buffer, r.ptr);
     }
-    line_ += '\n';
-    file_.stream() << line_;
+    pending_ += '\n';
+    if (pending_.size() >= kBlock) flush();
+}
+
+void CsvWriter::flush() {
+    file_.stream().write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
+    pending_.clear();
+}
+
+void CsvWriter::commit() {
+    flush();
+    file_.commit();
 }
 
 void JsonWriter::prefix(const std::string& key) {

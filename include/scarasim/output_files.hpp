@@ -33,12 +33,14 @@ public:
     CsvWriter(const std::string& path, const std::vector<std::string>& columns);
     void row(const std::vector<double>& values);
     void row(std::initializer_list<double> values);
-    void commit() { file_.commit(); }
+    void commit();
 
 private:
+    void flush();
     AtomicFile file_;
     size_t columns_;
-    std::string line_;
+    std::string pending_;  ///< rows not yet handed to the stream, in blocks of ~64 KB
+
 };
 
 /// Minimal JSON writer: objects, arrays, strings (escaped), numbers (shortest form; non-finite as null).
