@@ -8,23 +8,30 @@ bin="${1:-$root/build}/scarasim"
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 
-# median_ms N command...: runs the command N times, prints the median wall time in ms.
+# median_ms N command...: runs the command N times, prints the median wall time in ms. The clock is
+# bash's own $EPOCHREALTIME (no process of its own), so a time is the command's fork, exec and run.
 median_ms() {
   local n=$1; shift
   local times=()
   for ((i = 0; i < n; i++)); do
-    local t0 t1
-    t0=$(date +%s%N); "$@" >/dev/null 2>&1 || true; t1=$(date +%s%N)
-    times+=($(( (t1 - t0) / 1000 )))
+    local t0=$EPOCHREALTIME
+    "$@" >/dev/null 2>&1 || true
+    local t1=$EPOCHREALTIME
+    times+=($(( ${t1/./} - ${t0/./} )))
   done
   printf '%s\n' "${times[@]}" | sort -n | awk '{a[NR]=$1} END {m=(NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2; printf "%.2f", m/1000}'
 }
 
+echo "== process floor on this machine"
+floor=$(median_ms 41 /bin/true)
+startup=$(median_ms 41 "$bin" --version)
+echo "/bin/true: median $floor ms; scarasim --version: median $startup ms"
+
 echo "== free swing, 10 s at rtol 1e-10, 1001 rows (configs/free_swing.yaml), whole process, no plots"
-swing=$(median_ms 21 "$bin" run "$root/configs/free_swing.yaml" --no-plots -q -o "$work/swing")
+swing=$(median_ms 41 "$bin" run "$root/configs/free_swing.yaml" --no-plots -q -o "$work/swing")
 "$bin" run "$root/configs/free_swing.yaml" --no-plots -q -o "$work/swing"
 grep -E '"(steps|rhs_evaluations|energy_drift|wall_time)"' "$work/swing/summary.json" | tr -d ' ,'
-echo "scarasim run --no-plots: median $swing ms"
+echo "scarasim run --no-plots: median $swing ms ($(awk -v a="$swing" -v b="$floor" 'BEGIN {printf "%.1f", a/b}')x /bin/true)"
 if /usr/bin/python3 -c 'import scipy' 2>/dev/null; then
   py_process=$(median_ms 5 /usr/bin/python3 "$root/bench/free_swing_scipy.py" --repeats 1)
   /usr/bin/python3 "$root/bench/free_swing_scipy.py" --scarasim "$work/swing/sim.csv" --repeats 11 | tee "$work/scipy.json"
@@ -43,9 +50,7 @@ echo "with plots: median $full ms; without: median $noplots ms"
 echo "== batch: 1000 tasks (payload 0-6 kg x 25 speeds), no plots"
 /usr/bin/python3 "$root/bench/make_sweep.py" "$work/sweep" 1000 >/dev/null
 for j in 1 2; do
-  t0=$(date +%s%N)
-  "$bin" batch "$work"/sweep/*.yaml -j $j -o "$work/batch$j" >/dev/null 2>&1 || true
-  t1=$(date +%s%N)
+  ms=$(median_ms 3 "$bin" batch "$work"/sweep/*.yaml -j $j -o "$work/batch$j")
   ok=$(grep -c ',ok,' "$work/batch$j/batch.csv" || true)
-  echo "-j $j: $(( (t1 - t0) / 1000000 )) ms, $ok of 1000 ok"
+  echo "-j $j: median $ms ms, $ok of 1000 ok"
 done

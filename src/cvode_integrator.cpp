@@ -124,26 +124,26 @@ void install(N_Vector v) {
 
 }  // namespace small_vector
 
-// The Newton iteration solves (I - gamma J) x = b with the matrix CVODE assembles in a SUNDenseMatrix.
-// For a fixed small size N, Eigen's fixed-size LU with partial pivoting factors it (the algorithm of
-// SUNDIALS' dense solver, without its loops over a run-time size and column pointers).
+// The Newton iteration solves (I - gamma J) x = b with the matrix CVODE assembles in a SUNDenseMatrix,
+// several times for each factorisation. For a fixed small size N, setup factors it by Eigen's
+// fixed-size LU with partial pivoting and keeps the inverse, so that each solve is one N x N product.
 template <int N>
 struct SmallDenseSolver {
     using Matrix = Eigen::Matrix<double, N, N>;
     using Vector = Eigen::Matrix<double, N, 1>;
-    Eigen::PartialPivLU<Matrix> lu;
+    Matrix inverse;
 
     static SmallDenseSolver& of(SUNLinearSolver s) { return *static_cast<SmallDenseSolver*>(s->content); }
     static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
     static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
     static int setup(SUNLinearSolver s, SUNMatrix a) {
-        SmallDenseSolver& self = of(s);
-        self.lu.compute(Eigen::Map<const Matrix>(SM_DATA_D(a)));  // column-major, as SUNDIALS stores it
-        const auto pivots = self.lu.matrixLU().diagonal().array();
-        return (pivots != 0.0).all() ? SUNLS_SUCCESS : SUNLS_LUFACT_FAIL;  // > 0: CVODE retries, smaller h
+        const Eigen::PartialPivLU<Matrix> lu(Eigen::Map<const Matrix>(SM_DATA_D(a)));  // column-major, as SUNDIALS
+        if (!(lu.matrixLU().diagonal().array() != 0.0).all()) return SUNLS_LUFACT_FAIL;  // > 0: CVODE retries, smaller h
+        of(s).inverse = lu.inverse();
+        return SUNLS_SUCCESS;
     }
     static int solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, double) {
-        Eigen::Map<Vector>(N_VGetArrayPointer(x)) = of(s).lu.solve(Eigen::Map<const Vector>(N_VGetArrayPointer(b)));
+        Eigen::Map<Vector>(N_VGetArrayPointer(x)) = of(s).inverse * Eigen::Map<const Vector>(N_VGetArrayPointer(b));
         return SUNLS_SUCCESS;
     }
     static int free(SUNLinearSolver s) {
