@@ -1,0 +1,61 @@
+#!/usr/bin/env bash
+# Before/after in one run: builds git revision REV in a temporary worktree and times it against the
+# current build, interleaved, so that both see the same machine load.
+# Usage: bench/ab.sh REV [BUILD_DIR]     e.g. bench/ab.sh 9691b08
+# Kernels and the in-process free swing come from Google Benchmark (medians of 3 repetitions, three
+# rounds); processes from bash's $EPOCHREALTIME (median of 31 runs, three rounds).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+rev="${1:?usage: bench/ab.sh REV [BUILD_DIR]}"
+new="${2:-$root/build}"
+work="$(mktemp -d)"
+trap 'git -C "$root" worktree remove --force "$work/old" >/dev/null 2>&1 || true; rm -rf "$work"' EXIT
+
+git -C "$root" worktree add -q --detach "$work/old" "$rev"
+# The current benchmark file when it builds against the old library, else the revision's own.
+cp "$root/bench/bench_kernels.cpp" "$root/bench/CMakeLists.txt" "$work/old/bench/"
+configure() { cmake -S "$work/old" -B "$work/old/build" -DCMAKE_BUILD_TYPE=Release -DSCARASIM_BUILD_TESTS=OFF >/dev/null; }
+configure
+if ! cmake --build "$work/old/build" -j2 --target scarasim bench_kernels >/dev/null 2>&1; then
+  git -C "$work/old" checkout -q -- bench
+  configure
+  cmake --build "$work/old/build" -j2 --target scarasim bench_kernels >/dev/null
+fi
+old="$work/old/build"
+
+median_ms() {
+  local n=$1; shift
+  local times=()
+  for ((i = 0; i < n; i++)); do
+    local t0=$EPOCHREALTIME
+    "$@" >/dev/null 2>&1 || true
+    local t1=$EPOCHREALTIME
+    times+=($(( ${t1/./} - ${t0/./} )))
+  done
+  printf '%s\n' "${times[@]}" | sort -n | awk '{a[NR]=$1} END {m=(NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2; printf "%.2f", m/1000}'
+}
+
+kernels() {
+  "$1/bench/bench_kernels" --benchmark_filter='ForwardKinematics|Jacobian$|InverseDynamics|ForwardDynamics|OdeRhs|Simulate|InverseKinematicsBothElbows$' \
+    --benchmark_repetitions=3 --benchmark_report_aggregates_only=true 2>/dev/null |
+    awk '/_median/ {sub("_median", "", $1); print $1, $2, $3}'
+}
+
+echo "== kernels, $rev -> working tree (ns unless marked)"
+for round in 1 2 3; do
+  paste <(kernels "$old") <(kernels "$new") |
+    awk '{printf "%-45s %10s %-3s -> %10s %-3s  %.2fx\n", $1, $2, $3, $5, $6, $2 / $5}'
+  echo
+done
+
+echo "== processes, medians of 31 (ms): $rev -> working tree"
+swing=("run" "$root/configs/free_swing.yaml" "--no-plots" "-q" "-o" "$work/swing")
+for round in 1 2 3; do
+  floor=$(median_ms 31 /bin/true)
+  v_old=$(median_ms 31 "$old/scarasim" --version)
+  v_new=$(median_ms 31 "$new/scarasim" --version)
+  s_old=$(median_ms 31 "$old/scarasim" "${swing[@]}")
+  s_new=$(median_ms 31 "$new/scarasim" "${swing[@]}")
+  echo "/bin/true $floor | --version $v_old -> $v_new | free swing run --no-plots $s_old -> $s_new" \
+       "($(awk -v a="$s_old" -v b="$s_new" 'BEGIN {printf "%.2f", a / b}')x)"
+done
