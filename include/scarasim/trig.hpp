@@ -19,8 +19,9 @@ struct SinCos {
     double c;  ///< cos x
 };
 
-/// Minimax polynomials on |r| <= pi/4 (fitted by scripts/fit_sin_cos.py, Remez exchange in 50 digits):
-/// sin r = r + r z S(z), cos r = 1 + z (-1/2 + z C(z)), z = r^2, with relative errors 2^-58 and 2^-64.
+/// Minimax polynomials on |r| <= pi/4 (fitted by scripts/fit_trig_polynomials.py: Remez exchange in
+/// 50 digits): sin r = r + r z S(z), cos r = 1 + z (-1/2 + z C(z)), z = r^2, with relative errors
+/// 2^-58 and 2^-64.
 namespace sin_cos_detail {
 inline constexpr double s1 = -0x1.5555555555549p-3, s2 = 0x1.111111110f881p-7, s3 = -0x1.a01a019c126bfp-13,
                  s4 = 0x1.71de3578752d0p-19, s5 = -0x1.ae5e66d585d95p-26, s6 = 0x1.5d932f7839ebep-33;
@@ -149,7 +150,7 @@ inline UnitVectors2 unit_vectors(double a, double b) {
 
 /// atan2(y, x) in (-pi, pi]: a = min(|x|, |y|) / max(|x|, |y|) in [0, 1]; for a > tan(pi/12) the
 /// identity atan a = pi/6 + atan((sqrt3 a - 1) / (sqrt3 + a)) brings the argument to
-/// |t| <= tan(pi/12) = 0.268, where the Taylor series to t^27 is below 1e-18; then the octant.
+/// |t| <= tan(pi/12) = 0.268, where a minimax polynomial of degree 19 takes over; then the octant.
 /// Within 3 ulp of std::atan2 (tested; the rounding of the quotient a dominates); zero, tiny and
 /// non-finite arguments go to std::atan2.
 inline double fast_atan2(double y, double x) {
@@ -164,17 +165,16 @@ inline double fast_atan2(double y, double x) {
     constexpr double pi_2 = 1.5707963267948966, pi_2_lo = 6.123233995736766e-17;
     constexpr double pi_6 = 0.5235987755982989, pi_6_lo = -5.360408832255455e-17;
     const bool big = num > tan_pi_12 * den;
-    const double t = big ? ((sqrt3 * num - den) + sqrt3_lo * num) / (sqrt3 * den + num) : num / den;
-    const double t2 = t * t, t4 = t2 * t2;
-    // atan t = t (1 - t^2/3 + t^4/5 - ...), coefficient pairs grouped (Estrin) to shorten the chain.
-    const double p0 = 1.0 - t2 * (1.0 / 3), p1 = 1.0 / 5 - t2 * (1.0 / 7), p2 = 1.0 / 9 - t2 * (1.0 / 11);
-    const double p3 = 1.0 / 13 - t2 * (1.0 / 15), p4 = 1.0 / 17 - t2 * (1.0 / 19), p5 = 1.0 / 21 - t2 * (1.0 / 23);
-    const double p6 = 1.0 / 25 - t2 * (1.0 / 27);
-    const double t8 = t4 * t4;
-    const double q0 = p0 + t4 * p1, q1 = p2 + t4 * p3, q2 = p4 + t4 * p5;
-    const double poly = q0 + t8 * (q1 + t8 * (q2 + t8 * p6));
-    // r = offset + t + t (poly - 1): the small correction is added last.
-    const double tail = t * (poly - 1.0);
+    const double top = big ? (sqrt3 * num - den) + sqrt3_lo * num : num, bottom = big ? sqrt3 * den + num : den;
+    const double t = top / bottom;  // one division, whichever branch of the identity
+    // atan t = t + t z A(z), z = t^2: the minimax A of scripts/fit_trig_polynomials.py (relative error
+    // 2^-62), in Estrin's scheme; the small correction is added last.
+    constexpr double a1 = -0x1.555555555554dp-2, a2 = 0x1.99999999976a4p-3, a3 = -0x1.24924922eae2ep-3,
+                     a4 = 0x1.c71c708c828d5p-4, a5 = -0x1.745cd5070f2bcp-4, a6 = 0x1.3b0b3d5bed2f5p-4,
+                     a7 = -0x1.1065f1291b8abp-4, a8 = 0x1.d15ec2e16cd50p-5, a9 = -0x1.3ae9ba5cb5feep-5;
+    const double z = t * t, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    const double poly = ((a1 + z * a2) + z2 * (a3 + z * a4)) + z4 * ((a5 + z * a6) + z2 * (a7 + z * a8)) + z8 * a9;
+    const double tail = (t * z) * poly;
     double r = big ? pi_6 + (t + (tail + pi_6_lo)) : t + tail;
     if (swap) r = pi_2 - r + pi_2_lo;
     if (x < 0.0) r = pi - r + pi_lo;

@@ -1,19 +1,20 @@
 #!/usr/bin/env python3
-"""Fits the sin and cos polynomials of include/scarasim/trig.hpp by the Remez exchange, in 50 digits.
+"""Fits the polynomials of include/scarasim/trig.hpp by the Remez exchange, in 50 digits.
 
 On |r| <= pi/4, with z = r^2:
     sin r = r + r z S(z),            S of degree 5, minimising the relative error of sin,
-    cos r = 1 + z (-1/2 + z C(z)),   C of degree 5, minimising the relative error of cos.
+    cos r = 1 + z (-1/2 + z C(z)),   C of degree 5, minimising the relative error of cos;
+on |t| <= tan(pi/12), with z = t^2:
+    atan t = t + t z A(z),           A of degree 8, minimising the relative error of atan.
 Prints each coefficient as a C hexadecimal literal and the maximum relative error.
 Needs python3-mpmath (a Debian package); it is not a build or run-time dependency.
 """
 import mpmath as mp
 
 mp.mp.dps = 50
-B = (mp.pi / 4) ** 2  # z ranges over [0, B]
 
 
-def remez(f, weight, n, grid=4000, iterations=30):
+def remez(f, weight, n, B, grid=4000, iterations=30):
     """Coefficients c_0..c_{n-1} of the polynomial p minimising max |weight (f - p)| on [0, B]."""
     m = n + 1
     nodes = [B / 2 * (1 - mp.cos(mp.pi * (i + 0.5) / m)) for i in range(m)]
@@ -60,10 +61,17 @@ def cos_tail(z):  # C(z) = (cos r - 1 + z/2) / z^2
     return mp.mpf(1) / 24 if z == 0 else (mp.cos(r) - 1 + z / 2) / z ** 2
 
 
+def atan_tail(z):  # A(z) = (atan t - t) / t^3
+    t = mp.sqrt(z)
+    return mp.mpf(-1) / 3 if z == 0 else (mp.atan(t) - t) / t ** 3
+
+
 if __name__ == "__main__":
+    quarter_pi, twelfth_pi = (mp.pi / 4) ** 2, mp.tan(mp.pi / 12) ** 2
     fits = {
-        "s": remez(sin_tail, lambda z: z, 6),  # sin error r^3 (S - p), relative: z (S - p)
-        "c": remez(cos_tail, lambda z: z * z / mp.cos(mp.sqrt(z)), 6),  # z^2 (C - p) / cos r
+        "s": remez(sin_tail, lambda z: z, 6, quarter_pi),  # sin error r^3 (S - p), relative: z (S - p)
+        "c": remez(cos_tail, lambda z: z * z / mp.cos(mp.sqrt(z)), 6, quarter_pi),  # z^2 (C - p) / cos r
+        "a": remez(atan_tail, lambda z: z, 9, twelfth_pi),  # atan error t^3 (A - p), relative: z (A - p)
     }
     for name, (coefficients, worst) in fits.items():
         print(f"// relative error {mp.nstr(worst, 3)} (2^{mp.nstr(mp.log(worst, 2), 3)})")
