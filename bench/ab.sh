@@ -59,3 +59,11 @@ for round in 1 2 3; do
   echo "/bin/true $floor | --version $v_old -> $v_new | free swing run --no-plots $s_old -> $s_new" \
        "($(awk -v a="$s_old" -v b="$s_new" 'BEGIN {printf "%.2f", a / b}')x)"
 done
+# perf stat (when present) times the process without bash's fork in the figure; it prints means.
+if command -v perf >/dev/null && perf stat -r 1 /bin/true >/dev/null 2>&1; then
+  perf_ms() { perf stat -r 40 "$@" 2>&1 >/dev/null | awk '/seconds time elapsed/ {printf "%.2f", $1 * 1000}'; }
+  for round in 1 2 3; do
+    echo "perf stat -r 40 (means, ms): /bin/true $(perf_ms /bin/true) | free swing $(perf_ms "$old/scarasim" "${swing[@]}")" \
+         "-> $(perf_ms "$new/scarasim" "${swing[@]}")"
+  done
+fi
