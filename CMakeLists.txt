@@ -66,6 +66,8 @@ add_library(scarasim_lib STATIC
   src/batch.cpp
   src/compare.cpp
   src/cvode_integrator.cpp
+  src/small_dense_solver.cpp
+  src/small_vector_operations.cpp
   src/controller.cpp
   src/simulation.cpp
   src/cli.cpp

@@ -6,10 +6,11 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
-#include <Eigen/LU>
 #include <algorithm>
-#include <cmath>
 #include <stdexcept>
+
+#include "small_dense_solver.hpp"
+#include "small_vector_operations.hpp"
 
 namespace scarasim {
 
@@ -34,136 +35,6 @@ struct MatrixDeleter { void operator()(_generic_SUNMatrix* m) const { SUNMatDest
 struct SolverDeleter { void operator()(_generic_SUNLinearSolver* s) const { SUNLinSolFree(s); } };
 struct CvodeDeleter { void operator()(void* mem) const { CVodeFree(&mem); } };
 
-
-// CVODE spends most of its time for a 4-state system in vector operations of 4 elements (its Nordsieck
-// prediction alone makes q(q+1)/2 linear sums per step). The serial N_Vector reaches each through
-// N_VLinearSum -> N_VLinearSum_Serial -> one of seven special cases; these replace the hot entries of
-// the vector's operation table (which SUNDIALS allows, and which clones inherit) with one plain loop
-// each. The data layout stays that of the serial vector, so the dense matrix and solver still apply.
-namespace small_vector {
-
-inline double* data(N_Vector v) { return NV_DATA_S(v); }
-inline sunindextype length(N_Vector v) { return NV_LENGTH_S(v); }
-
-void linear_sum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
-    const double *xd = data(x), *yd = data(y);
-    double* zd = data(z);
-    for (sunindextype i = 0, n = length(x); i < n; ++i) zd[i] = a * xd[i] + b * yd[i];
-}
-void constant(double c, N_Vector z) {
-    double* zd = data(z);
-    for (sunindextype i = 0, n = length(z); i < n; ++i) zd[i] = c;
-}
-void product(N_Vector x, N_Vector y, N_Vector z) {
-    const double *xd = data(x), *yd = data(y);
-    double* zd = data(z);
-    for (sunindextype i = 0, n = length(x); i < n; ++i) zd[i] = xd[i] * yd[i];
-}
-void scale(double c, N_Vector x, N_Vector z) {
-    const double* xd = data(x);
-    double* zd = data(z);
-    for (sunindextype i = 0, n = length(x); i < n; ++i) zd[i] = c * xd[i];
-}
-void absolute(N_Vector x, N_Vector z) {
-    const double* xd = data(x);
-    double* zd = data(z);
-    for (sunindextype i = 0, n = length(x); i < n; ++i) zd[i] = std::abs(xd[i]);
-}
-void inverse(N_Vector x, N_Vector z) {
-    const double* xd = data(x);
-    double* zd = data(z);
-    for (sunindextype i = 0, n = length(x); i < n; ++i) zd[i] = 1.0 / xd[i];
-}
-void add_constant(N_Vector x, double b, N_Vector z) {
-    const double* xd = data(x);
-    double* zd = data(z);
-    for (sunindextype i = 0, n = length(x); i < n; ++i) zd[i] = xd[i] + b;
-}
-/// sqrt(sum (x_i w_i)^2 / n)
-double wrms_norm(N_Vector x, N_Vector w) {
-    const double *xd = data(x), *wd = data(w);
-    double sum = 0.0;
-    const sunindextype n = length(x);
-    for (sunindextype i = 0; i < n; ++i) sum += (xd[i] * wd[i]) * (xd[i] * wd[i]);
-    return std::sqrt(sum / static_cast<double>(n));
-}
-/// z = sum_j c_j x_j
-int linear_combination(int count, double* c, N_Vector* x, N_Vector z) {
-    double* zd = data(z);
-    for (sunindextype i = 0, n = length(z); i < n; ++i) {
-        double sum = 0.0;
-        for (int j = 0; j < count; ++j) sum += c[j] * data(x[j])[i];
-        zd[i] = sum;
-    }
-    return 0;
-}
-/// z_j = a_j x + y_j
-int scale_add_multi(int count, double* a, N_Vector x, N_Vector* y, N_Vector* z) {
-    const double* xd = data(x);
-    for (int j = 0; j < count; ++j) {
-        const double* yd = data(y[j]);
-        double* zd = data(z[j]);
-        for (sunindextype i = 0, n = length(x); i < n; ++i) zd[i] = a[j] * xd[i] + yd[i];
-    }
-    return 0;
-}
-
-void install(N_Vector v) {
-    N_Vector_Ops ops = v->ops;
-    ops->nvlinearsum = &linear_sum;
-    ops->nvconst = &constant;
-    ops->nvprod = &product;
-    ops->nvscale = &scale;
-    ops->nvabs = &absolute;
-    ops->nvinv = &inverse;
-    ops->nvaddconst = &add_constant;
-    ops->nvwrmsnorm = &wrms_norm;
-    ops->nvlinearcombination = &linear_combination;
-    ops->nvscaleaddmulti = &scale_add_multi;
-}
-
-}  // namespace small_vector
-
-// The Newton iteration solves (I - gamma J) x = b with the matrix CVODE assembles in a SUNDenseMatrix,
-// several times for each factorisation. For a fixed small size N, setup factors it by Eigen's
-// fixed-size LU with partial pivoting and keeps the inverse, so that each solve is one N x N product.
-template <int N>
-struct SmallDenseSolver {
-    using Matrix = Eigen::Matrix<double, N, N>;
-    using Vector = Eigen::Matrix<double, N, 1>;
-    Matrix inverse;
-
-    static SmallDenseSolver& of(SUNLinearSolver s) { return *static_cast<SmallDenseSolver*>(s->content); }
-    static SUNLinearSolver_Type type(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-    static SUNLinearSolver_ID id(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-    static int setup(SUNLinearSolver s, SUNMatrix a) {
-        const Eigen::PartialPivLU<Matrix> lu(Eigen::Map<const Matrix>(SM_DATA_D(a)));  // column-major, as SUNDIALS
-        if (!(lu.matrixLU().diagonal().array() != 0.0).all()) return SUNLS_LUFACT_FAIL;  // > 0: CVODE retries, smaller h
-        of(s).inverse = lu.inverse();
-        return SUNLS_SUCCESS;
-    }
-    static int solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, double) {
-        Eigen::Map<Vector>(N_VGetArrayPointer(x)) = of(s).inverse * Eigen::Map<const Vector>(N_VGetArrayPointer(b));
-        return SUNLS_SUCCESS;
-    }
-    static int free(SUNLinearSolver s) {
-        delete &of(s);
-        s->content = nullptr;
-        SUNLinSolFreeEmpty(s);
-        return SUNLS_SUCCESS;
-    }
-
-    static SUNLinearSolver create(SUNContext context) {
-        SUNLinearSolver s = check_pointer(SUNLinSolNewEmpty(context), "SUNLinSolNewEmpty");
-        s->content = new SmallDenseSolver;
-        s->ops->gettype = &type;
-        s->ops->getid = &id;
-        s->ops->setup = &setup;
-        s->ops->solve = &solve;
-        s->ops->free = &free;
-        return s;
-    }
-};
 
 }  // namespace
 
@@ -205,11 +76,11 @@ CvodeIntegrator::CvodeIntegrator(OdeSystem& system, Method method, double rtol, 
     impl_->method = method == Method::bdf ? CV_BDF : CV_ADAMS;
     const int n = system.size();
     impl_->y.reset(check_pointer(N_VNew_Serial(n, context), "N_VNew_Serial"));
-    small_vector::install(impl_->y.get());
+    use_small_vector_operations(impl_->y.get());
     impl_->matrix.reset(check_pointer(SUNDenseMatrix(n, n, context), "SUNDenseMatrix"));
-    impl_->solver.reset(n == 4 ? SmallDenseSolver<4>::create(context)
-                               : check_pointer(SUNLinSol_Dense(impl_->y.get(), impl_->matrix.get(), context),
-                                               "SUNLinSol_Dense"));
+    SUNLinearSolver solver = small_dense_solver(n, context);
+    if (!solver) solver = check_pointer(SUNLinSol_Dense(impl_->y.get(), impl_->matrix.get(), context), "SUNLinSol_Dense");
+    impl_->solver.reset(solver);
 }
 
 CvodeIntegrator::~CvodeIntegrator() = default;

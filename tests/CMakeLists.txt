@@ -12,6 +12,7 @@ add_executable(scarasim_tests
   test_planner.cpp
   test_time_optimal.cpp
   test_simulation.cpp
+  test_sundials_parts.cpp
   test_cli.cpp
   test_end_to_end.cpp
 )
