@@ -9,6 +9,7 @@
 #include <cmath>
 #include <functional>
 
+#include "scarasim/cvode_integrator.hpp"
 #include "../src/small_dense_solver.hpp"
 #include "../src/small_vector_operations.hpp"
 #include "test_support.hpp"
@@ -134,6 +135,36 @@ TEST_F(SundialsParts, SmallDenseSolverSolvesLikeTheDenseOne) {
     SUNLinSolFree(small);
     SUNMatDestroy(a_copy);
     SUNMatDestroy(a);
+}
+
+// Sizes other than the arm's 4 take SUNDIALS' dense solver: y' = A y with A = [[-0.1, 2, 0], [-2, -0.1, 0],
+// [0, 0, -3]] (a decaying rotation and a decay), whose solution is known in closed form.
+class LinearOde : public OdeSystem {
+public:
+    int size() const override { return 3; }
+    void rhs(double, const double* y, double* ydot) override {
+        ydot[0] = -0.1 * y[0] + 2.0 * y[1];
+        ydot[1] = -2.0 * y[0] - 0.1 * y[1];
+        ydot[2] = -3.0 * y[2];
+    }
+};
+
+TEST(CvodeIntegrator, OtherSizesMatchTheClosedForm) {
+    for (auto method : {CvodeIntegrator::Method::bdf, CvodeIntegrator::Method::adams}) {
+        LinearOde ode;
+        CvodeIntegrator integrator(ode, method, 1e-10, 1e-12);
+        const double y0[3] = {1.0, 0.5, 2.0};
+        integrator.reset(0.0, y0);
+        double y[3], t = 0.0;
+        for (double t_out : {0.5, 1.0, 2.0, 4.0}) {
+            ASSERT_EQ(integrator.advance(t_out, t, y), CvodeIntegrator::Outcome::reached);
+            const double decay = std::exp(-0.1 * t), c = std::cos(2.0 * t), s = std::sin(2.0 * t);
+            EXPECT_NEAR(y[0], decay * (c * y0[0] + s * y0[1]), 1e-8) << t;
+            EXPECT_NEAR(y[1], decay * (-s * y0[0] + c * y0[1]), 1e-8) << t;
+            EXPECT_NEAR(y[2], std::exp(-3.0 * t) * y0[2], 1e-8) << t;
+        }
+        EXPECT_GT(integrator.stats().steps, 50);
+    }
 }
 
 }  // namespace
