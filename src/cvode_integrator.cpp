@@ -35,7 +35,6 @@ struct MatrixDeleter { void operator()(_generic_SUNMatrix* m) const { SUNMatDest
 struct SolverDeleter { void operator()(_generic_SUNLinearSolver* s) const { SUNLinSolFree(s); } };
 struct CvodeDeleter { void operator()(void* mem) const { CVodeFree(&mem); } };
 
-
 }  // namespace
 
 struct CvodeIntegrator::Impl {

@@ -48,8 +48,8 @@ Vec2 gravity_torque(const RobotModel& model, const Vec2& q) {
     const Vec2& g = model.gravity();
     const double m1 = model.link(0).mass, lg1 = model.link(0).com;
     const CompositeLink& l2 = model.link2_with_payload();
-    const SinCos2 t = sin_cos2(q[0], q[0] + q[1]);
-    const double s1 = t.a.s, c1 = t.a.c, s12 = t.b.s, c12 = t.b.c;
+    const UnitVectors2 u = unit_vectors(q[0], q[0] + q[1]);
+    const double s1 = u.a.y(), c1 = u.a.x(), s12 = u.b.y(), c12 = u.b.x();
     // -J_com^T g for each body; the columns of J_com are d p_com / dq_i.
     const double tau2 = -l2.mass * l2.com * (-s12 * g.x() + c12 * g.y());
     const double tau1 = -m1 * lg1 * (-s1 * g.x() + c1 * g.y()) -

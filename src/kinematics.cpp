@@ -186,8 +186,8 @@ NumericalIkResult inverse_kinematics_numerical(const RobotModel& model, const Ve
 
 Mat2 jacobian(const RobotModel& model, const Vec2& q) {
     const double l1 = model.l1(), l2 = model.l2();
-    const SinCos2 t = sin_cos2(q[0], q[0] + q[1]);
-    const double s1 = t.a.s, c1 = t.a.c, s12 = t.b.s, c12 = t.b.c;
+    const UnitVectors2 u = unit_vectors(q[0], q[0] + q[1]);
+    const double s1 = u.a.y(), c1 = u.a.x(), s12 = u.b.y(), c12 = u.b.x();
     Mat2 j;
     j << -l1 * s1 - l2 * s12, -l2 * s12,  //
         l1 * c1 + l2 * c12, l2 * c12;
@@ -196,8 +196,8 @@ Mat2 jacobian(const RobotModel& model, const Vec2& q) {
 
 Mat2 jacobian_derivative(const RobotModel& model, const Vec2& q, const Vec2& qd) {
     const double l1 = model.l1(), l2 = model.l2();
-    const SinCos2 t = sin_cos2(q[0], q[0] + q[1]);
-    const double s1 = t.a.s, c1 = t.a.c, s12 = t.b.s, c12 = t.b.c;
+    const UnitVectors2 u = unit_vectors(q[0], q[0] + q[1]);
+    const double s1 = u.a.y(), c1 = u.a.x(), s12 = u.b.y(), c12 = u.b.x();
     const double w1 = qd[0], w12 = qd[0] + qd[1];
     Mat2 jd;
     jd << -l1 * c1 * w1 - l2 * c12 * w12, -l2 * c12 * w12,  //

@@ -33,17 +33,7 @@ TEST(Trig, SinCosWithinAnUlpOrTwoOfTheLibrary) {
     }
 }
 
-TEST(Trig, TwoLaneVersionIsBitwiseEqualToTwoCalls) {
-    test::Sampler sampler(17);
-    for (int i = 0; i < 200000; ++i) {
-        const double a = sampler.uniform(-60.0, 60.0), b = i % 100 == 0 ? 2e5 : sampler.uniform(-60.0, 60.0);
-        const SinCos2 v = sin_cos2(a, b);
-        const SinCos x = sin_cos(a), y = sin_cos(b);
-        ASSERT_TRUE(v.a.s == x.s && v.a.c == x.c && v.b.s == y.s && v.b.c == y.c) << a << " " << b;
-    }
-}
-
-TEST(Trig, UnitVectorsHoldTheSameValues) {
+TEST(Trig, UnitVectorsAreBitwiseEqualToTwoSinCosCalls) {
     test::Sampler sampler(23);
     for (int i = 0; i < 100000; ++i) {
         const double a = sampler.uniform(-60.0, 60.0), b = i % 100 == 0 ? -3e5 : sampler.uniform(-60.0, 60.0);

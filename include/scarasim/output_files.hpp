@@ -40,7 +40,6 @@ private:
     AtomicFile file_;
     size_t columns_;
     std::string pending_;  ///< rows not yet handed to the stream, in blocks of ~64 KB
-
 };
 
 /// Minimal JSON writer: objects, arrays, strings (escaped), numbers (shortest form; non-finite as null).

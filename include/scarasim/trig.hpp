@@ -1,5 +1,6 @@
-// Sine and cosine of one angle together, and atan2, inline and branch-light, for the kinematics and
-// dynamics kernels (glibc's sincos and atan2 are out-of-line calls of ~10 ns each).
+// Sine and cosine of one angle together (sin_cos) or of two as unit vectors (unit_vectors), and atan2,
+// inline and branch-light, for the kinematics and dynamics kernels (glibc's sincos and atan2 are
+// out-of-line calls of ~10 ns each).
 // Accuracy against std::sin/cos (tested): within 1 ulp for |x| <= 40, 2 ulp for |x| < 1e5;
 // larger or non-finite arguments fall back to std::sin/std::cos.
 #pragma once
@@ -105,29 +106,9 @@ inline void sin_cos_lanes(__m128d x, __m128d& sin_x, __m128d& cos_x) {
 }  // namespace sin_cos_detail
 #endif
 
-/// sin and cos of two angles at once: the same computation as sin_cos, on both SSE2 lanes where the
-/// target has them (every x86-64), else one after the other. Bitwise equal to two sin_cos calls.
-struct SinCos2 {
-    SinCos a, b;
-};
-
-inline SinCos2 sin_cos2(double a, double b) {
-#if defined(__SSE2__)
-    const __m128d x = _mm_set_pd(b, a);
-    if (sin_cos_detail::in_range(x)) {
-        __m128d s, c;
-        sin_cos_detail::sin_cos_lanes(x, s, c);
-        alignas(16) double sv[2], cv[2];
-        _mm_store_pd(sv, s);
-        _mm_store_pd(cv, c);
-        return {{sv[0], cv[0]}, {sv[1], cv[1]}};
-    }
-#endif
-    return {sin_cos(a), sin_cos(b)};
-}
-
-/// The unit vectors (cos a, sin a) and (cos b, sin b), e.g. the directions of the two links; the
-/// values of sin_cos2, with no scalar round trip between the lanes and the vectors.
+/// The unit vectors (cos a, sin a) and (cos b, sin b), e.g. the directions of the two links: sin_cos of
+/// both angles at once, on both SSE2 lanes where the target has them (every x86-64), else one after the
+/// other. Bitwise equal to two sin_cos calls.
 struct UnitVectors2 {
     Vec2 a, b;
 };
