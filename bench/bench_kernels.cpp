@@ -107,7 +107,8 @@ void BM_OdeRhs_ComputedTorqueOnALine(benchmark::State& s) {
     });
 }
 
-// configs/free_swing.yaml in-process: 10 s of the free swing at rtol 1e-10 (Adams), 1001 rows.
+// configs/free_swing.yaml in-process, as `scarasim run` simulates it: 10 s at rtol 1e-10 (Adams),
+// 1001 rows.
 void BM_SimulateFreeSwing10s(benchmark::State& s) {
     const Task task = load_task(SCARASIM_SOURCE_DIR "/configs/free_swing.yaml");
     const RobotModel model(task.robot);
@@ -117,10 +118,12 @@ void BM_SimulateFreeSwing10s(benchmark::State& s) {
     options.rate = task.simulate.rate;
     options.rtol = task.simulate.rtol;
     options.atol = task.simulate.atol;
-    options.method = CvodeIntegrator::Method::adams;
+    options.method = task.simulate.method == IntegratorMethod::adams ? CvodeIntegrator::Method::adams
+                                                                     : CvodeIntegrator::Method::bdf;
+    const Vec2 start = resolve_start(task, model);
     long steps = 0;
     for (auto _ : s) {
-        const SimulationResult result = simulate(model, none, deg_to_rad(Vec2(18, 18)), Vec2::Zero(), options);
+        const SimulationResult result = simulate(model, none, start, task.start_qd, options);
         steps = result.stats.steps;
         benchmark::DoNotOptimize(result.rows.back().q[0]);
     }
