@@ -119,10 +119,10 @@ TEST_F(EndToEnd, RunsAreDeterministic) {
 }
 
 // The plan involves no integration: it must match to rounding. The simulation is integrated at
-// rtol 1e-10; a change of the last bit anywhere (another libm: glibc picks its FMA or SSE2 code by CPU;
-// CVODE's step-size choice uses pow) moves it a little: measured, when sin/cos changed by up to one ulp,
-// 2.7e-8 in qd and 1.2e-6 in qdd (where the smoothed Coulomb friction amplifies state differences, at
-// the final row where qdd is near 0). A wrong formula moves them by orders of magnitude more.
+// rtol 1e-10; a change of the last bit anywhere moves it a little: measured, when sin/cos changed by up
+// to one ulp, 2.7e-8 in qd and 1.2e-6 in qdd (where the smoothed Coulomb friction amplifies state
+// differences, at the final row where qdd is near 0) - so such a change needs regenerated goldens
+// (scripts/update_golden.sh) while a wrong formula moves them by orders of magnitude more.
 TEST_F(EndToEnd, GoldenFilesStillMatch) {
     for (const char* name : {"two_lines_pd", "free_swing_2s", "rectangle_feedforward"}) {
         const std::string task = quote(kSource + "/tests/golden/" + name + ".yaml");
@@ -132,7 +132,7 @@ TEST_F(EndToEnd, GoldenFilesStillMatch) {
             if (!fs::exists(golden)) continue;  // free swing has no plan
             const bool plan = std::string(f) == "plan.csv";
             const Result c = scarasim("compare " + quote(golden.string()) + " " + quote((dir / name / f).string()) +
-                                      (plan ? " --rtol 1e-9 --atol 1e-12" : " --rtol 1e-6 --atol 1e-5"));
+                                      (plan ? " --rtol 1e-9 --atol 1e-12" : " --rtol 1e-6 --atol 1e-6"));
             EXPECT_EQ(c.code, 0) << name << "/" << f << ": " << c.out;
         }
     }
