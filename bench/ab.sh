@@ -22,18 +22,8 @@ if ! cmake --build "$work/old/build" -j2 --target scarasim bench_kernels >/dev/n
   cmake --build "$work/old/build" -j2 --target scarasim bench_kernels >/dev/null
 fi
 old="$work/old/build"
+source "$root/bench/median_ms.sh"
 
-median_ms() {
-  local n=$1; shift
-  local times=()
-  for ((i = 0; i < n; i++)); do
-    local t0=$EPOCHREALTIME
-    "$@" >/dev/null 2>&1 || true
-    local t1=$EPOCHREALTIME
-    times+=($(( ${t1/./} - ${t0/./} )))
-  done
-  printf '%s\n' "${times[@]}" | sort -n | awk '{a[NR]=$1} END {m=(NR%2)?a[(NR+1)/2]:(a[NR/2]+a[NR/2+1])/2; printf "%.2f", m/1000}'
-}
 
 kernels() {
   "$1/bench/bench_kernels" --benchmark_filter='ForwardKinematics|Jacobian$|InverseDynamics|ForwardDynamics|OdeRhs|Simulate|InverseKinematicsBothElbows$' \
