@@ -43,44 +43,48 @@ endif()
 
 configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/scarasim/version.hpp @ONLY)
 
-# The one library that the CLI, the tests and the benchmarks link.
+# The library that the CLI, the tests and the benchmarks link, one folder a layer (see README "Architecture").
 add_library(scarasim_lib STATIC
-  src/types.cpp
-  src/error.cpp
-  src/robot_model.cpp
-  src/presets.cpp
-  src/kinematics.cpp
-  src/dynamics.cpp
-  src/time_scaling.cpp
-  src/time_optimal.cpp
-  src/path.cpp
-  src/trajectory.cpp
-  src/task.cpp
-  src/planner.cpp
-  src/config_tree.cpp
-  src/task_file.cpp
-  src/output_files.cpp
-  src/workspace.cpp
-  src/plots.cpp
-  src/run.cpp
-  src/batch.cpp
-  src/compare.cpp
-  src/cvode_integrator.cpp
-  src/small_dense_solver.cpp
-  src/small_vector_operations.cpp
-  src/controller.cpp
-  src/simulation.cpp
-  src/cli.cpp
+  src/core/types.cpp
+  src/core/error.cpp
+  src/model/robot_model.cpp
+  src/model/presets.cpp
+  src/model/kinematics.cpp
+  src/model/dynamics.cpp
+  src/model/workspace.cpp
+  src/motion/time_scaling.cpp
+  src/motion/time_optimal.cpp
+  src/motion/path.cpp
+  src/motion/trajectory.cpp
+  src/motion/planner.cpp
+  src/sim/cvode_integrator.cpp
+  src/sim/small_dense_solver.cpp
+  src/sim/small_vector_operations.cpp
+  src/sim/controller.cpp
+  src/sim/simulation.cpp
+  src/io/task.cpp
+  src/io/config_tree.cpp
+  src/io/task_file.cpp
+  src/io/output_files.cpp
+  src/io/plots.cpp
+  src/app/run.cpp
+  src/app/batch.cpp
+  src/app/compare.cpp
 )
 target_include_directories(scarasim_lib PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(Threads REQUIRED)
 target_link_libraries(scarasim_lib PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE ${SCARASIM_DEPS} CLI11::CLI11 Boost::iostreams Boost::filesystem Boost::system)
+  PRIVATE ${SCARASIM_DEPS} Boost::iostreams Boost::filesystem Boost::system)
 target_include_directories(scarasim_lib PRIVATE ${INIH_INCLUDE_DIRS})
 set_target_properties(scarasim_lib PROPERTIES OUTPUT_NAME scarasim)
 
-add_executable(scarasim src/main.cpp)
-target_link_libraries(scarasim PRIVATE scarasim_lib)
+# The command line (CLI11) belongs to the executable; the tests link it to drive run_cli in-process.
+add_library(scarasim_cli STATIC src/cli/cli.cpp)
+target_include_directories(scarasim_cli PUBLIC src/cli)
+target_link_libraries(scarasim_cli PUBLIC scarasim_lib PRIVATE CLI11::CLI11)
+
+add_executable(scarasim src/cli/main.cpp)
+target_link_libraries(scarasim PRIVATE scarasim_cli)
 # Start-up is paid by every run of a sweep: a position-dependent executable with libstdc++ and libgcc
 # linked in has no symbols to look up and no relocations to apply when it is loaded.
 if(SCARASIM_STATIC_DEPS AND NOT SCARASIM_SANITIZE)

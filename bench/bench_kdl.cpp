@@ -16,10 +16,10 @@
 #include <random>
 #include <vector>
 
-#include "scarasim/dynamics.hpp"
-#include "scarasim/kinematics.hpp"
-#include "scarasim/presets.hpp"
-#include "scarasim/simulation.hpp"
+#include "scarasim/model/dynamics.hpp"
+#include "scarasim/model/kinematics.hpp"
+#include "scarasim/model/presets.hpp"
+#include "scarasim/sim/simulation.hpp"
 
 namespace {
 

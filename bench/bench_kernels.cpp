@@ -5,12 +5,12 @@
 #include <random>
 #include <vector>
 
-#include "scarasim/dynamics.hpp"
-#include "scarasim/kinematics.hpp"
-#include "scarasim/planner.hpp"
-#include "scarasim/presets.hpp"
-#include "scarasim/simulation.hpp"
-#include "scarasim/task_file.hpp"
+#include "scarasim/model/dynamics.hpp"
+#include "scarasim/model/kinematics.hpp"
+#include "scarasim/motion/planner.hpp"
+#include "scarasim/model/presets.hpp"
+#include "scarasim/sim/simulation.hpp"
+#include "scarasim/io/task_file.hpp"
 
 namespace {
 

@@ -16,7 +16,7 @@ add_executable(scarasim_tests
   test_cli.cpp
   test_end_to_end.cpp
 )
-target_link_libraries(scarasim_tests PRIVATE scarasim_lib GTest::gtest_main)
+target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main)
 target_compile_definitions(scarasim_tests PRIVATE
   SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARASIM_BINARY="$<TARGET_FILE:scarasim>")
 add_dependencies(scarasim_tests scarasim)

@@ -3,7 +3,7 @@
 #include <sstream>
 #include <vector>
 
-#include "scarasim/cli.hpp"
+#include "cli.hpp"
 
 namespace scarasim {
 namespace {

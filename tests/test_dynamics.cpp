@@ -2,8 +2,8 @@
 
 #include <cmath>
 
-#include "scarasim/dynamics.hpp"
-#include "scarasim/kinematics.hpp"
+#include "scarasim/model/dynamics.hpp"
+#include "scarasim/model/kinematics.hpp"
 #include "test_support.hpp"
 
 namespace scarasim {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "scarasim/kinematics.hpp"
+#include "scarasim/model/kinematics.hpp"
 #include "test_support.hpp"
 
 namespace scarasim {

@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "scarasim/path.hpp"
+#include "scarasim/motion/path.hpp"
 
 namespace scarasim {
 namespace {

@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include "scarasim/dynamics.hpp"
-#include "scarasim/error.hpp"
-#include "scarasim/planner.hpp"
-#include "scarasim/task_file.hpp"
+#include "scarasim/model/dynamics.hpp"
+#include "scarasim/core/error.hpp"
+#include "scarasim/motion/planner.hpp"
+#include "scarasim/io/task_file.hpp"
 
 namespace scarasim {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <limits>
 
-#include "scarasim/error.hpp"
+#include "scarasim/core/error.hpp"
 #include "test_support.hpp"
 
 namespace scarasim {

@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "scarasim/dynamics.hpp"
-#include "scarasim/planner.hpp"
-#include "scarasim/simulation.hpp"
+#include "scarasim/model/dynamics.hpp"
+#include "scarasim/motion/planner.hpp"
+#include "scarasim/sim/simulation.hpp"
 #include "test_support.hpp"
 
 namespace scarasim {

@@ -9,9 +9,9 @@
 #include <cmath>
 #include <functional>
 
-#include "scarasim/cvode_integrator.hpp"
-#include "../src/small_dense_solver.hpp"
-#include "../src/small_vector_operations.hpp"
+#include "scarasim/sim/cvode_integrator.hpp"
+#include "../src/sim/small_dense_solver.hpp"
+#include "../src/sim/small_vector_operations.hpp"
 #include "test_support.hpp"
 
 namespace scarasim {

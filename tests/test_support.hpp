@@ -3,8 +3,8 @@
 
 #include <random>
 
-#include "scarasim/presets.hpp"
-#include "scarasim/robot_model.hpp"
+#include "scarasim/model/presets.hpp"
+#include "scarasim/model/robot_model.hpp"
 
 namespace scarasim::test {
 

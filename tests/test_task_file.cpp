@@ -2,9 +2,9 @@
 
 #include <fstream>
 
-#include "scarasim/error.hpp"
-#include "scarasim/config_tree.hpp"
-#include "scarasim/task_file.hpp"
+#include "scarasim/core/error.hpp"
+#include "scarasim/io/config_tree.hpp"
+#include "scarasim/io/task_file.hpp"
 
 namespace scarasim {
 namespace {

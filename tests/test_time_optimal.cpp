@@ -2,12 +2,12 @@
 
 #include <cmath>
 
-#include "scarasim/dynamics.hpp"
-#include "scarasim/error.hpp"
-#include "scarasim/planner.hpp"
-#include "scarasim/simulation.hpp"
-#include "scarasim/task_file.hpp"
-#include "scarasim/time_optimal.hpp"
+#include "scarasim/model/dynamics.hpp"
+#include "scarasim/core/error.hpp"
+#include "scarasim/motion/planner.hpp"
+#include "scarasim/sim/simulation.hpp"
+#include "scarasim/io/task_file.hpp"
+#include "scarasim/motion/time_optimal.hpp"
 
 namespace scarasim {
 namespace {

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <functional>
 
-#include "scarasim/time_scaling.hpp"
+#include "scarasim/motion/time_scaling.hpp"
 
 namespace scarasim {
 namespace {

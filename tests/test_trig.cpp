@@ -5,7 +5,7 @@
 #include <cstring>
 #include <limits>
 
-#include "scarasim/trig.hpp"
+#include "scarasim/model/trig.hpp"
 #include "test_support.hpp"
 
 namespace scarasim {

@@ -1,0 +1,40 @@
+// One task from plan to files: plan, feasibility check, simulation, plan.csv, sim.csv, summary.json, PNGs.
+#pragma once
+
+#include <iosfwd>
+#include <optional>
+#include <string>
+
+#include "scarasim/motion/planner.hpp"
+#include "scarasim/sim/simulation.hpp"
+#include "scarasim/io/task.hpp"
+
+namespace scarasim {
+
+struct RunOptions {
+    std::string output_dir;  ///< "" : the task's output.dir, else out/<task name>
+    bool plots = true;       ///< and the task's output.plots
+    bool animate = false;    ///< an animated GIF of the arm as well
+    bool quiet = false;      ///< no report on the log stream
+};
+
+struct RunResult {
+    int exit_code = 0;  ///< 0 ok, 1 the task cannot be done, 2 bad input
+    std::string status = "ok";
+    std::string error;
+    std::string output_dir;
+    std::optional<PlanReport> plan;
+    std::optional<SimulationResult> simulation;
+};
+
+/// The output folder a task writes to.
+std::string output_dir_of(const Task& task, const std::string& override_dir);
+
+/// Plans, checks and simulates a task and writes its outputs. Never throws for a task that fails:
+/// the result and summary.json say why.
+RunResult run_task(const Task& task, const RunOptions& options, std::ostream& log);
+
+/// Plans and checks a task without simulating; prints the feasibility report.
+RunResult check_task(const Task& task, std::ostream& log);
+
+}  // namespace scarasim

@@ -1,0 +1,44 @@
+// Euler–Lagrange dynamics of the planar two-link arm:
+//   tau = M(q) qdd + b(q, qd) + g(q) + tau_f(qd)
+// q [rad], qd [rad/s], qdd [rad/s^2], tau [N m]. Link 2 includes the payload (RobotModel::link2_with_payload).
+#pragma once
+
+#include "scarasim/model/robot_model.hpp"
+
+namespace scarasim {
+
+/// M11 = I1 + I2 + m1 lg1^2 + m2 (L1^2 + lg2^2 + 2 L1 lg2 cos q2),
+/// M12 = M21 = I2 + m2 (lg2^2 + L1 lg2 cos q2), M22 = I2 + m2 lg2^2  [kg m^2].
+Mat2 mass_matrix(const RobotModel& model, const Vec2& q);
+
+/// Coriolis/centrifugal matrix with b = C qd, h = m2 L1 lg2 sin q2:
+///   C = [ -h qd2  -h (qd1 + qd2) ]
+///       [  h qd1   0             ]   [N m s]. With it, dM/dt - 2 C is skew-symmetric.
+Mat2 coriolis_matrix(const RobotModel& model, const Vec2& q, const Vec2& qd);
+
+/// b = [ -h qd2 (2 qd1 + qd2), h qd1^2 ] [N m].
+Vec2 coriolis_vector(const RobotModel& model, const Vec2& q, const Vec2& qd);
+
+/// g(q) = -sum_k m_k J_com_k(q)^T g_vec [N m], for the in-plane gravity vector g_vec of the model
+/// (zero for a horizontal SCARA; [0, -9.81] gives the source's vertical arm).
+Vec2 gravity_torque(const RobotModel& model, const Vec2& q);
+
+/// tau_f = viscous .* qd + coulomb .* tanh(qd / coulomb_smoothing) [N m].
+Vec2 friction_torque(const RobotModel& model, const Vec2& qd);
+
+/// tau = M(q) qdd + b(q, qd) + g(q) + tau_f(qd) [N m].
+Vec2 inverse_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd);
+
+/// qdd = M(q)^-1 (tau - b(q, qd) - g(q) - tau_f(qd)) [rad/s^2].
+Vec2 forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& tau);
+
+/// T = 1/2 qd^T M(q) qd [J].
+double kinetic_energy(const RobotModel& model, const Vec2& q, const Vec2& qd);
+
+/// U = -sum_k m_k p_com_k(q) . g_vec [J], zero at the base.
+double potential_energy(const RobotModel& model, const Vec2& q);
+
+/// T + U [J].
+double total_energy(const RobotModel& model, const Vec2& q, const Vec2& qd);
+
+}  // namespace scarasim

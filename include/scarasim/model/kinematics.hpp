@@ -1,0 +1,120 @@
+// Forward, inverse and differential kinematics of the planar two-link arm.
+// Angles [rad], lengths [m]. q = (theta1, theta2): theta1 from the base x axis, theta2 relative to link 1.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "scarasim/model/robot_model.hpp"
+
+namespace scarasim {
+
+struct ArmPose {
+    Vec2 elbow;  ///< end of link 1: L1 (cos q1, sin q1) [m]
+    Vec2 tip;    ///< elbow + L2 (cos(q1+q2), sin(q1+q2)) [m]
+};
+
+/// Closed form: x = L1 cos q1 + L2 cos(q1+q2), y = L1 sin q1 + L2 sin(q1+q2) (elbow likewise).
+ArmPose forward_kinematics(const RobotModel& model, const Vec2& q);
+/// The tip of `forward_kinematics` alone [m].
+Vec2 tip_position(const RobotModel& model, const Vec2& q);
+
+/// Denavit–Hartenberg transform of one row (a, alpha, d, theta):
+/// Rz(theta) Tz(d) Tx(a) Rx(alpha).
+Mat4 dh_transform(double a, double alpha, double d, double theta);
+/// Base-to-tip transform as the product of the DH rows (a_i = L_i, alpha_i = 0, d_i = 0, theta_i = q_i).
+Mat4 forward_kinematics_dh(const RobotModel& model, const Vec2& q);
+
+enum class Elbow { righty, lefty };  ///< righty: theta2 >= 0; lefty: theta2 <= 0
+const char* to_string(Elbow elbow);
+
+enum class IkStatus {
+    ok,
+    beyond_reach,         ///< |p| > L1 + L2
+    inside_inner_hole,    ///< |p| < |L1 - L2|
+    outside_joint_limit,  ///< geometrically solvable, but a joint is beyond its limit
+};
+const char* to_string(IkStatus status);
+
+struct IkSolution {
+    Elbow elbow = Elbow::righty;
+    IkStatus status = IkStatus::ok;
+    /// Joint angles [rad]. For an unreachable point: the pose whose tip is nearest to it
+    /// (stretched or folded towards it), always finite.
+    Vec2 q = Vec2::Zero();
+    int violated_joint = -1;  ///< 0 or 1 with outside_joint_limit, else -1
+    double violation = 0.0;   ///< how far beyond its limit that joint is [rad]
+
+    bool ok() const { return status == IkStatus::ok; }
+    std::string describe() const;  ///< e.g. "joint 2 is 12.3 deg beyond its limit"
+};
+
+/// Closed-form inverse kinematics for one elbow configuration:
+///   cos q2 = (x^2 + y^2 - L1^2 - L2^2) / (2 L1 L2), q2 = +-acos(.) (righty +, lefty -),
+///   q1 = atan2(y, x) - atan2(L2 sin q2, L1 + L2 cos q2)
+/// (the source's theta1 = gamma -+ beta, theta2 = +-(pi - alpha)). A point on the workspace boundary
+/// (acos argument within 1e-12 of +-1) solves to the boundary pose. q1 is taken in (-pi, pi] or
+/// shifted by 2 pi when that brings it inside the joint limits.
+IkSolution inverse_kinematics(const RobotModel& model, const Vec2& p, Elbow elbow);
+/// Both configurations: [0] righty, [1] lefty.
+std::array<IkSolution, 2> inverse_kinematics(const RobotModel& model, const Vec2& p);
+
+struct NumericalIkOptions {
+    int max_iterations = 100;
+    double tolerance = 1.0e-13;  ///< tip position error to stop at [m]
+    double damping = 1.0e-3;     ///< Levenberg–Marquardt lambda [m]
+};
+
+struct NumericalIkResult {
+    Vec2 q = Vec2::Zero();  ///< [rad], inside the joint limits
+    bool converged = false;
+    int iterations = 0;
+    double error = 0.0;  ///< |FK(q) - p| [m]
+};
+
+/// Damped least squares (Levenberg–Marquardt) from `seed`:
+///   dq = J^T (J J^T + lambda^2 I)^-1 (p - FK(q)), q <- clamp(q + dq, q_min, q_max),
+/// with lambda adapted (halved after a step that reduced the error, doubled otherwise).
+NumericalIkResult inverse_kinematics_numerical(const RobotModel& model, const Vec2& p, const Vec2& seed,
+                                               const NumericalIkOptions& options = {});
+
+/// Tip Jacobian J = d(x, y)/dq =
+///   [ -L1 s1 - L2 s12   -L2 s12 ]
+///   [  L1 c1 + L2 c12    L2 c12 ]
+Mat2 jacobian(const RobotModel& model, const Vec2& q);
+/// dJ/dt = sum_i dJ/dq_i qd_i.
+Mat2 jacobian_derivative(const RobotModel& model, const Vec2& q, const Vec2& qd);
+/// det J = L1 L2 sin q2 [m^2].
+double jacobian_determinant(const RobotModel& model, const Vec2& q);
+/// Yoshikawa manipulability sqrt(det(J J^T)) = |det J| [m^2].
+double manipulability(const RobotModel& model, const Vec2& q);
+/// Smallest singular value of J [m]: 0 exactly at a singularity.
+double min_singular_value(const RobotModel& model, const Vec2& q);
+/// Angular distance of q2 to the nearest singular angle (0 stretched, +-pi folded) [rad].
+double singularity_distance(const Vec2& q);
+
+/// xd = J(q) qd [m/s].
+Vec2 tip_velocity(const RobotModel& model, const Vec2& q, const Vec2& qd);
+
+struct DampedSolveOptions {
+    double singular_threshold = 1.0e-3;  ///< smallest singular value below which damping starts [m]
+    double max_damping = 1.0e-2;         ///< lambda when the smallest singular value is 0 [m]
+};
+
+struct JointRates {
+    Vec2 value = Vec2::Zero();  ///< qd [rad/s] or qdd [rad/s^2]
+    bool damped = false;        ///< true when damped least squares was used (near a singularity)
+};
+
+/// qd = J^-1 xd; near a singularity (sigma_min < threshold) damped least squares
+/// qd = J^T (J J^T + lambda^2 I)^-1 xd with lambda^2 = (1 - (sigma_min/threshold)^2) max_damping^2.
+JointRates joint_velocity(const RobotModel& model, const Vec2& q, const Vec2& xd,
+                          const DampedSolveOptions& options = {});
+/// qdd = J^-1 (xdd - Jdot qd), with the same damping rule.
+JointRates joint_acceleration(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& xdd,
+                              const DampedSolveOptions& options = {});
+
+/// True when every joint is inside its limits (with `tolerance` [rad]).
+bool within_joint_limits(const RobotModel& model, const Vec2& q, double tolerance = 1.0e-12);
+
+}  // namespace scarasim

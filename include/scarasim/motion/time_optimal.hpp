@@ -1,0 +1,74 @@
+// Time-optimal time scaling along a fixed path: the fastest s(t) under joint torque, velocity and
+// acceleration limits with the full dynamics, by reachability analysis (TOPP-RA: Pham & Pham,
+// "A New Approach to Time-Optimal Path Parameterization Based on Reachability Analysis", IEEE T-RO 2018),
+// implemented here from the paper's method.
+//
+// On a grid s_0 .. s_N of the path, with x = sd^2 and u = sdd constant on each interval
+// (x_{i+1} = x_i + 2 (s_{i+1} - s_i) u_i), every limit is linear in (u, x):
+//   tau = a(s) u + b(s) x + c(s),  a = M q',  b = M q'' + b(q, q'),  c = g(q) + Coulomb friction,
+//   qd = q' sd (|q'_j| sd <= vmax_j: x <= (vmax_j / |q'_j|)^2),  qdd = q' u + q'' x,
+// with q' = dq/ds, q'' = d2q/ds2. A backward pass computes the controllable sets K_i (the x from which
+// the end can still be reached), a forward pass takes the largest admissible u at each point.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scarasim/model/robot_model.hpp"
+#include "scarasim/motion/scalar_state.hpp"
+
+namespace scarasim {
+
+/// A point of a joint-space path q(s) with its derivatives by the path coordinate s.
+struct JointPathPoint {
+    Vec2 q;    ///< [rad]
+    Vec2 dq;   ///< dq/ds [rad / path unit]
+    Vec2 ddq;  ///< d2q/ds2 [rad / path unit^2]
+};
+using JointPath = std::function<JointPathPoint(double s)>;
+
+struct TimeOptimalOptions {
+    int grid = 1000;       ///< intervals of the path grid
+    double v0 = 0.0;       ///< path speed at the start [path unit / s]
+    double v1 = 0.0;       ///< path speed at the end
+    /// Path positions where q'' may jump (the joints between path pieces); grid points are placed
+    /// there, and the path is evaluated on both sides of them.
+    std::vector<double> breakpoints;
+};
+
+/// One grid point of the phase plane (path speed against path position) with its limit curves.
+struct PhasePoint {
+    double s;                ///< [path unit]
+    double sd;               ///< time-optimal path speed [path unit / s]
+    double sd_velocity;      ///< the joint-velocity limit curve (inf where none)
+    double sd_dynamic;       ///< the largest speed at which torque and acceleration limits leave some u
+    double sd_controllable;  ///< the largest speed from which the end can still be reached
+    std::string binding;     ///< the limit closest to active there: "torque 1", "velocity 2", ...
+};
+
+class TimeOptimalProfile {
+public:
+    /// Throws TaskFailure when no motion along the path satisfies the limits (e.g. the torque
+    /// limits cannot hold the arm against gravity), and std::invalid_argument for a robot without limits.
+    TimeOptimalProfile(const RobotModel& model, const JointPath& path, double length,
+                       const TimeOptimalOptions& options = {});
+
+    double duration() const { return t_.back(); }
+    double distance() const { return s_.back(); }
+    ScalarState at(double t) const;
+    const std::vector<PhasePoint>& phase() const { return phase_; }
+    /// How much the limits were tightened so that they hold between grid points too (1 = not at all).
+    double limit_scale() const { return scale_; }
+
+private:
+    void solve(const RobotModel& model, const JointPath& path, const TimeOptimalOptions& options, double scale,
+               const std::vector<double>& speed_hint);
+    std::vector<double> s_, x_, u_, t_;
+    std::vector<bool> breaks_;  ///< grid points on a breakpoint
+    std::vector<PhasePoint> phase_;
+    double scale_ = 1.0;
+};
+
+}  // namespace scarasim

@@ -1,0 +1,86 @@
+// A planned motion: segments in time order, each a joint-space interpolation or a Cartesian path of the
+// tip with its time scaling, sampled into joint positions, velocities and accelerations.
+#pragma once
+
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "scarasim/model/kinematics.hpp"
+#include "scarasim/motion/path.hpp"
+#include "scarasim/motion/time_optimal.hpp"
+#include "scarasim/motion/time_scaling.hpp"
+
+namespace scarasim {
+
+/// q(t) = q0 + (q1 - q0) s(t) with s from 0 to 1: both joints start and stop together.
+struct JointMotion {
+    Vec2 q0, q1;          ///< [rad]
+    TimeScaling scaling;  ///< distance 1
+};
+
+/// x(t) = path(s(t)); q from closed-form IK with the elbow held, qd = J^-1 xd,
+/// qdd = J^-1 (xdd - Jdot qd), xd = p'(s) sd, xdd = p''(s) sd^2 + p'(s) sdd.
+struct CartesianMotion {
+    Path path;
+    TimeScaling scaling;  ///< distance = path length [m]
+    Elbow elbow;
+};
+
+/// A point of the joint-space image of a Cartesian path, with the elbow held:
+///   q(s) by closed-form IK, q' = J^-1 p'(s), q'' = J^-1 (p''(s) - Jdot(q, q') q'),
+/// J^-1 damped near singularities. With a time scaling, qd = q' sd and qdd = q' sdd + q'' sd^2.
+struct CartesianJointPoint {
+    PathPoint tip;
+    JointPathPoint joint;
+    bool reachable = true;  ///< the IK with the held elbow succeeded
+    bool damped = false;    ///< damped least squares was needed
+};
+CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, Elbow elbow, double s);
+
+/// The same as a JointPath for the time-optimal profile; `model` and `path` must outlive it.
+JointPath cartesian_joint_path(const RobotModel& model, const Path& path, Elbow elbow);
+
+struct Segment {
+    int index = 0;          ///< position in the task's motion list, from 0
+    int line = 0;           ///< line of its definition in the task file (0: unknown)
+    std::string type;       ///< joint, line, arc, dwell, circle, rectangle, polyline, bezier
+    std::string key;        ///< its key as the task file writes it: "motion[2]" or "[motion.3]"
+    double start_time = 0;  ///< [s]
+    std::variant<JointMotion, CartesianMotion> motion;
+
+    double duration() const;  ///< [s]
+    double end_time() const { return start_time + duration(); }
+    std::string label() const;  ///< "motion[2] (line)", "[motion.3] (line)"
+};
+
+struct TrajectorySample {
+    double t = 0.0;  ///< [s]
+    Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();  ///< [rad], [rad/s], [rad/s^2]
+    Vec2 x = Vec2::Zero(), xd = Vec2::Zero(), xdd = Vec2::Zero();  ///< tip [m], [m/s], [m/s^2]
+    int segment = -1;     ///< index into Trajectory::segments(), -1 before the first
+    bool reachable = true;  ///< false when the IK of a Cartesian sample failed
+    bool damped = false;    ///< damped least squares was needed (near a singularity)
+};
+
+class Trajectory {
+public:
+    Trajectory(const RobotModel& model, Vec2 start_q, std::vector<Segment> segments);
+
+    double duration() const;  ///< [s]
+    const std::vector<Segment>& segments() const { return segments_; }
+    const Vec2& start_q() const { return start_q_; }
+    /// The state at time t [s]; before 0 the start pose, after the end the final pose, at rest.
+    TrajectorySample sample(double t) const;
+    /// Samples of one segment at local time tau in [0, duration].
+    TrajectorySample sample_segment(size_t segment, double tau) const;
+    /// Joint position at the end [rad].
+    Vec2 end_q() const;
+
+private:
+    RobotModel model_;
+    Vec2 start_q_;
+    std::vector<Segment> segments_;
+};
+
+}  // namespace scarasim

@@ -1,0 +1,40 @@
+// Joint-torque controllers. Each may use its own robot model, which can differ from the plant
+// (e.g. it does not know the payload), to study model error.
+#pragma once
+
+#include <optional>
+
+#include "scarasim/motion/trajectory.hpp"
+
+namespace scarasim {
+
+enum class ControllerKind { none, feedforward, pd, computed_torque };
+const char* to_string(ControllerKind kind);
+
+class Controller {
+public:
+    /// `reference` may be null (no plan: the reference is the start pose at rest).
+    Controller(ControllerKind kind, const RobotModel& model, Vec2 kp, Vec2 kd, const Trajectory* reference,
+               Vec2 rest_q);
+
+    /// Commanded torque [N m] before saturation:
+    ///   none:            0
+    ///   feedforward:     M(q_r) qdd_r + b(q_r, qd_r) + g(q_r) + tau_f(qd_r)   (the plan's torque)
+    ///   pd:              Kp e + Kd ed + g(q)                                   (gravity compensation)
+    ///   computed_torque: M(q) (qdd_r + Kd ed + Kp e) + b(q, qd) + g(q) + tau_f(qd)
+    /// with e = q_r - q, ed = qd_r - qd, all with the controller's model.
+    Vec2 torque(double t, const Vec2& q, const Vec2& qd) const;
+    /// The reference at t (the plan, or the rest pose) [rad], [rad/s], [rad/s^2].
+    TrajectorySample reference(double t) const;
+    ControllerKind kind() const { return kind_; }
+    bool has_reference() const { return reference_ != nullptr; }
+
+private:
+    ControllerKind kind_;
+    RobotModel model_;
+    Vec2 kp_, kd_;
+    const Trajectory* reference_;
+    Vec2 rest_q_;
+};
+
+}  // namespace scarasim

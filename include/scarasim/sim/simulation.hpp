@@ -1,0 +1,81 @@
+// Closed-loop simulation: the forward-dynamics ODE of the plant under a controller, integrated by CVODE
+// with output at exact times and joint limits as hard events.
+//   d/dt [q, qd] = [qd, M(q)^-1 (sat(tau(t, q, qd)) - b(q, qd) - g(q) - tau_f(qd))]
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "scarasim/sim/controller.hpp"
+#include "scarasim/sim/cvode_integrator.hpp"
+
+namespace scarasim {
+
+/// The closed-loop arm as an ODE for CVODE: y = [q1, q2, qd1, qd2],
+///   ydot = [qd, M(q)^-1 (sat(tau(t, q, qd)) - b(q, qd) - g(q) - tau_f(qd))],
+/// and, when asked, root functions g = [q1 - min1, max1 - q1, q2 - min2, max2 - q2].
+class ArmOde final : public OdeSystem {
+public:
+    ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots);
+    int size() const override { return 4; }
+    int root_count() const override { return limits_ ? 4 : 0; }
+    void rhs(double t, const double* y, double* ydot) override;
+    void roots(double t, const double* y, double* g) override;
+    /// The controller's torque clamped to the plant's max_torque [N m].
+    Vec2 applied_torque(double t, const Vec2& q, const Vec2& qd) const;
+    /// tau clamped to the plant's max_torque [N m].
+    Vec2 saturate(const Vec2& tau) const;
+
+private:
+    const RobotModel& plant_;
+    const Controller& controller_;
+    bool limits_;
+};
+
+struct SimulationOptions {
+    double duration = 1.0;  ///< [s]
+    double rate = 1000.0;   ///< output rows per second [1/s]
+    double rtol = 1.0e-8;
+    double atol = 1.0e-10;
+    CvodeIntegrator::Method method = CvodeIntegrator::Method::bdf;
+    bool stop_at_joint_limits = true;
+};
+
+struct SimRow {
+    double t = 0.0;                                                 ///< [s]
+    Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();  ///< [rad], [rad/s], [rad/s^2]
+    Vec2 tau = Vec2::Zero();  ///< applied torque after saturation [N m]
+    Vec2 x = Vec2::Zero(), xd = Vec2::Zero();  ///< tip [m], [m/s]
+    double energy = 0.0;      ///< T + U of the plant [J]
+    Vec2 q_ref = Vec2::Zero(), x_ref = Vec2::Zero();  ///< reference [rad], [m] (with a planned reference)
+    double e_xy = 0.0;        ///< |x - x_ref| [m] (with a planned reference)
+};
+
+struct JointLimitEvent {
+    double time;      ///< [s]
+    int joint;        ///< 0 or 1
+    double position;  ///< [rad], the limit
+    double velocity;  ///< [rad/s] at the crossing
+};
+
+struct SimulationResult {
+    std::vector<SimRow> rows;
+    IntegratorStats stats;
+    std::optional<JointLimitEvent> limit_event;  ///< set when a joint limit stopped the run
+    std::string error;                           ///< integrator failure, "" if none
+    double max_e_xy = 0.0;                       ///< [m] (0 without a planned reference)
+    Vec2 max_joint_error = Vec2::Zero();         ///< max |q - q_ref| [rad] (0 without one)
+    std::optional<double> energy_drift;          ///< max |E - E0| / max(|E0|, T_max) where no torque acts
+    bool saturated = false;                      ///< torque saturation was active at an output time
+    double wall_time = 0.0;                      ///< [s]
+    bool ok() const { return !limit_event && error.empty(); }
+};
+
+/// Simulates the plant from (q0, qd0) under the controller, rows at t_k = k / rate and at the end.
+/// A joint limit crossing ends the run there (limit_event); an integrator failure ends it with `error`.
+/// Either way the rows up to then are kept.
+SimulationResult simulate(const RobotModel& plant, const Controller& controller, const Vec2& q0, const Vec2& qd0,
+                          const SimulationOptions& options);
+
+}  // namespace scarasim

@@ -1,0 +1,306 @@
+#include "scarasim/app/run.hpp"
+
+#include <filesystem>
+#include <ostream>
+#include <sstream>
+
+#include "scarasim/model/dynamics.hpp"
+#include "scarasim/core/error.hpp"
+#include "scarasim/io/output_files.hpp"
+#include "scarasim/io/plots.hpp"
+#include "scarasim/version.hpp"
+
+namespace scarasim {
+
+namespace {
+
+std::vector<double> vec(const Vec2& v) { return {v[0], v[1]}; }
+
+void write_plan_csv(const std::string& path, const std::vector<PlanRow>& rows) {
+    CsvWriter csv(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j"});
+    for (const PlanRow& r : rows) {
+        const TrajectorySample& s = r.sample;
+        csv.row({s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1],
+                 s.xd[0], s.xd[1], r.det_j});
+    }
+    csv.commit();
+}
+
+void write_sim_csv(const std::string& path, const SimulationResult& sim, bool with_reference) {
+    std::vector<std::string> columns = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
+                                        "x", "y", "xd", "yd", "energy"};
+    if (with_reference) columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
+    CsvWriter csv(path, columns);
+    std::vector<double> values;
+    for (const SimRow& r : sim.rows) {
+        values = {r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1],
+                  r.x[0], r.x[1], r.xd[0], r.xd[1], r.energy};
+        if (with_reference) values.insert(values.end(), {r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy});
+        csv.row(values);
+    }
+    csv.commit();
+}
+
+void write_robot(JsonWriter& j, const RobotParameters& p) {
+    j.begin_object("robot").value("name", p.name).begin_array("links");
+    for (const Link& l : p.links)
+        j.begin_object().value("length", l.length).value("com", l.com).value("mass", l.mass).value("inertia", l.inertia).end_object();
+    j.end_array()
+        .numbers("gravity", vec(p.gravity))
+        .value("payload", p.payload)
+        .numbers("joint_limits_min", vec(p.q_min))
+        .numbers("joint_limits_max", vec(p.q_max));
+    auto optional = [&](const char* key, const std::optional<Vec2>& v) {
+        if (v) j.numbers(key, vec(*v));
+        else j.null(key);
+    };
+    optional("max_velocity", p.max_velocity);
+    optional("max_acceleration", p.max_acceleration);
+    optional("max_torque", p.max_torque);
+    j.begin_object("friction")
+        .numbers("viscous", vec(p.friction.viscous))
+        .numbers("coulomb", vec(p.friction.coulomb))
+        .value("smoothing", p.friction.coulomb_smoothing)
+        .end_object()
+        .end_object();
+}
+
+void write_summary(const std::string& path, const Task& task, const RunResult& result, const Controller* controller,
+                   const SimulationOptions* sim_options) {
+    AtomicFile file(path);
+    JsonWriter j(file.stream());
+    j.begin_object()
+        .value("scarasim_version", kVersion)
+        .value("task", task.name)
+        .value("file", task.file)
+        .value("status", result.status);
+    if (!result.error.empty()) j.value("error", result.error);
+    j.value("units", "SI; angles in rad");
+    write_robot(j, task.robot);
+    if (result.plan) {
+        const PlanReport& p = *result.plan;
+        j.begin_object("plan")
+            .value("duration", p.duration)
+            .value("segments", static_cast<long>(task.motion.size()))
+            .value("path_length", p.path_length)
+            .numbers("peak_qd", vec(p.peak_qd))
+            .numbers("peak_qdd", vec(p.peak_qdd))
+            .numbers("peak_tau", vec(p.peak_tau))
+            .numbers("rms_tau", vec(p.rms_tau))
+            .numbers("peak_power", vec(p.peak_power))
+            .numbers("energy", vec(p.energy))
+            .value("min_abs_det_j", p.min_abs_det_j)
+            .value("feasible", p.feasible())
+            .begin_array("violations");
+        for (const Violation& v : p.violations) {
+            j.begin_object().value("kind", to_string(v.kind)).value("segment", v.segment).value("line", v.line);
+            if (v.joint >= 0) j.value("joint", v.joint + 1);
+            j.value("time", v.time).value("value", v.value).value("limit", v.limit).numbers("point", vec(v.point))
+                .value("samples", v.samples).value("message", v.message()).end_object();
+        }
+        j.end_array().end_object();
+    }
+    if (result.simulation && controller && sim_options) {
+        const SimulationResult& s = *result.simulation;
+        j.begin_object("simulation")
+            .value("controller", to_string(controller->kind()))
+            .value("method", sim_options->method == CvodeIntegrator::Method::bdf ? "bdf" : "adams")
+            .value("rtol", sim_options->rtol)
+            .value("atol", sim_options->atol)
+            .value("duration", sim_options->duration)
+            .value("simulated_until", s.rows.empty() ? 0.0 : s.rows.back().t)
+            .value("rows", static_cast<long>(s.rows.size()))
+            .value("steps", s.stats.steps)
+            .value("rhs_evaluations", s.stats.rhs_evaluations)
+            .value("jacobian_evaluations", s.stats.jacobian_evaluations)
+            .value("error_test_failures", s.stats.error_test_failures);
+        if (controller->has_reference()) j.value("max_e_xy", s.max_e_xy).numbers("max_joint_error", vec(s.max_joint_error));
+        else j.null("max_e_xy").null("max_joint_error");
+        if (s.energy_drift) j.value("energy_drift", *s.energy_drift);
+        else j.null("energy_drift");
+        j.value("torque_saturated", s.saturated);
+        if (s.limit_event)
+            j.begin_object("joint_limit_event")
+                .value("time", s.limit_event->time)
+                .value("joint", s.limit_event->joint + 1)
+                .value("position", s.limit_event->position)
+                .value("velocity", s.limit_event->velocity)
+                .end_object();
+        j.value("wall_time", s.wall_time).end_object();
+    }
+    j.end_object();
+    file.commit();
+}
+
+std::string fmt(double v, int digits = 4) {
+    std::ostringstream out;
+    out.precision(digits);
+    out << v;
+    return out.str();
+}
+
+void print_plan_report(std::ostream& log, const PlanReport& p) {
+    log << "plan: " << fmt(p.duration) << " s, tip path " << fmt(p.path_length) << " m, peak |qd| "
+        << fmt(rad_to_deg(p.peak_qd[0])) << ", " << fmt(rad_to_deg(p.peak_qd[1])) << " deg/s, peak |tau| "
+        << fmt(p.peak_tau[0]) << ", " << fmt(p.peak_tau[1]) << " N m, min |det J| " << fmt(p.min_abs_det_j) << " m^2\n";
+    log << "motor sizing: cycle " << fmt(p.duration) << " s; joint 1 / 2: peak |tau| " << fmt(p.peak_tau[0]) << " / "
+        << fmt(p.peak_tau[1]) << " N m, RMS tau " << fmt(p.rms_tau[0]) << " / " << fmt(p.rms_tau[1])
+        << " N m, peak speed " << fmt(rad_to_deg(p.peak_qd[0])) << " / " << fmt(rad_to_deg(p.peak_qd[1]))
+        << " deg/s, peak power " << fmt(p.peak_power[0]) << " / " << fmt(p.peak_power[1]) << " W, energy "
+        << fmt(p.energy[0]) << " / " << fmt(p.energy[1]) << " J per cycle\n";
+    if (p.feasible()) log << "plan: feasible\n";
+    for (const Violation& v : p.violations) log << "plan: " << v.message() << "\n";
+}
+
+struct Planned {
+    std::optional<Trajectory> trajectory;
+    std::vector<PlanRow> rows;
+    PlanReport report;
+    Vec2 start_q;
+};
+
+Planned plan_task(const Task& task, const RobotModel& model) {
+    Planned p;
+    p.start_q = resolve_start(task, model);
+    if (task.motion.empty()) return p;
+    p.trajectory = plan_motion(task, model);
+    const double rows = p.trajectory->duration() * task.simulate.rate;
+    if (rows > kMaxOutputRows)
+        throw task.error("simulate.rate", "the plan lasts " + format_number(p.trajectory->duration()) + " s: at this rate " +
+                                              format_number(rows) + " rows, more than " + format_number(kMaxOutputRows));
+    p.rows = sample_plan(*p.trajectory, model, task.simulate.rate);
+    p.report = check_plan(*p.trajectory, p.rows, model, task.file);
+    return p;
+}
+
+std::string infeasible_message(const PlanReport& report) {
+    std::string message = "plan infeasible: " + report.violations.front().message();
+    if (report.violations.size() > 1) message += " (and " + std::to_string(report.violations.size() - 1) + " more)";
+    return message;
+}
+
+}  // namespace
+
+std::string output_dir_of(const Task& task, const std::string& override_dir) {
+    if (!override_dir.empty()) return override_dir;
+    if (task.output.dir) return *task.output.dir;
+    return "out/" + task.name;
+}
+
+RunResult check_task(const Task& task, std::ostream& log) {
+    RunResult result;
+    const RobotModel model(task.robot);
+    const Planned planned = plan_task(task, model);
+    if (planned.trajectory) {
+        result.plan = planned.report;
+        print_plan_report(log, planned.report);
+        if (!planned.report.feasible()) {
+            result.exit_code = 1;
+            result.status = "failed";
+            result.error = infeasible_message(planned.report);
+        }
+    } else {
+        log << "plan: no motion; start pose (" << fmt(rad_to_deg(planned.start_q[0])) << ", "
+            << fmt(rad_to_deg(planned.start_q[1])) << ") deg\n";
+    }
+    return result;
+}
+
+RunResult run_task(const Task& task, const RunOptions& options, std::ostream& log) {
+    RunResult result;
+    result.output_dir = output_dir_of(task, options.output_dir);
+    const std::filesystem::path dir(result.output_dir);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw InputError("-o", "cannot create the output folder '" + result.output_dir + "': " + ec.message());
+    for (const char* stale : {"plan.csv", "sim.csv"}) std::filesystem::remove(dir / stale, ec);
+
+    const RobotModel model(task.robot);
+    std::optional<Controller> controller;
+    SimulationOptions sim_options;
+    PlotInput plot;
+    plot.model = &model;
+    plot.title = task.name;
+    auto fail = [&](int code, const std::string& message) {
+        result.exit_code = code;
+        result.status = "failed";
+        result.error = message;
+    };
+    Planned planned;
+    try {
+        planned = plan_task(task, model);
+        plot.start_q = planned.start_q;
+        if (planned.trajectory) {
+            result.plan = planned.report;
+            plot.trajectory = &*planned.trajectory;
+            plot.plan_rows = &planned.rows;
+            plot.report = &*result.plan;
+            write_plan_csv((dir / "plan.csv").string(), planned.rows);
+            if (!options.quiet) print_plan_report(log, planned.report);
+        }
+        if (result.plan && !result.plan->feasible()) {
+            fail(1, infeasible_message(*result.plan));
+        } else {
+            const RobotModel controller_model(task.simulate.controller_robot.value_or(task.robot));
+            const Vec2 q0 = task.simulate.initial_q.value_or(planned.start_q);
+            const Vec2 qd0 = task.simulate.initial_qd.value_or(task.start_qd);
+            if (!within_joint_limits(model, q0, 0.0))
+                throw TaskFailure(task.error("simulate.initial.q", "the initial joint angles are outside the joint limits").what());
+            controller.emplace(task.simulate.controller, controller_model, task.simulate.kp, task.simulate.kd,
+                               planned.trajectory ? &*planned.trajectory : nullptr, planned.start_q);
+            sim_options.duration = task.simulate.duration.value_or(planned.trajectory ? planned.trajectory->duration() : 0.0);
+            if (!(sim_options.duration > 0.0))
+                throw task.error("simulate.duration", "the plan has zero duration; give simulate.duration [s]");
+            sim_options.rate = task.simulate.rate;
+            sim_options.rtol = task.simulate.rtol;
+            sim_options.atol = task.simulate.atol;
+            sim_options.method = task.simulate.method == IntegratorMethod::bdf ? CvodeIntegrator::Method::bdf
+                                                                               : CvodeIntegrator::Method::adams;
+            result.simulation = simulate(model, *controller, q0, qd0, sim_options);
+            const SimulationResult& sim = *result.simulation;
+            write_sim_csv((dir / "sim.csv").string(), sim, planned.trajectory.has_value());
+            plot.simulation = &sim;
+            if (!sim.error.empty()) {
+                fail(1, "integrator failure at t = " + fmt(sim.rows.back().t) + " s: " + sim.error);
+            } else if (sim.limit_event) {
+                const JointLimitEvent& e = *sim.limit_event;
+                fail(1, "joint " + std::to_string(e.joint + 1) + " reached its limit " + fmt(rad_to_deg(e.position)) +
+                            " deg at t = " + fmt(e.time, 9) + " s with velocity " + fmt(rad_to_deg(e.velocity)) + " deg/s");
+            }
+            if (!options.quiet) {
+                log << "simulation: " << to_string(task.simulate.controller) << ", " << sim.rows.size() << " rows to t = "
+                    << fmt(sim.rows.back().t) << " s, " << sim.stats.steps << " steps, " << sim.stats.rhs_evaluations
+                    << " rhs evaluations";
+                if (controller->has_reference()) log << ", max tip error " << fmt(sim.max_e_xy) << " m";
+                if (sim.energy_drift) log << ", energy drift " << fmt(*sim.energy_drift);
+                log << "\n";
+            }
+        }
+    } catch (const InputError& e) {
+        fail(2, e.what());
+    } catch (const TaskFailure& e) {
+        fail(1, e.what());
+    } catch (const std::exception& e) {
+        fail(1, std::string("internal error: ") + e.what());
+    }
+    // Plots first, so that summary.json also says when they failed.
+    if (options.plots && task.output.plots && result.exit_code != 2) {
+        try {
+            plot.animate = options.animate;
+            render_run_plots(plot, result.output_dir);
+        } catch (const std::exception& e) {
+            if (result.exit_code == 0) fail(1, std::string("plotting failed: ") + e.what());
+        }
+    }
+    try {
+        write_summary((dir / "summary.json").string(), task, result, controller ? &*controller : nullptr, &sim_options);
+    } catch (const std::exception& e) {
+        if (result.exit_code == 0) fail(1, std::string("writing summary.json failed: ") + e.what());
+    }
+    if (!options.quiet) {
+        if (result.exit_code == 0) log << "ok: outputs in " << result.output_dir << "\n";
+    }
+    return result;
+}
+
+}  // namespace scarasim

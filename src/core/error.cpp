@@ -1,0 +1,39 @@
+#include "scarasim/core/error.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace scarasim {
+
+InputError::InputError(std::string key, std::string message, std::string file, int line)
+    : std::runtime_error(format(key, message, file, line)),
+      key_(std::move(key)),
+      message_(std::move(message)),
+      file_(std::move(file)),
+      line_(line) {}
+
+InputError InputError::located(const std::string& file, int line) const {
+    return InputError(key_, message_, file_.empty() ? file : file_, line_ > 0 ? line_ : line);
+}
+
+std::string InputError::format(const std::string& key, const std::string& message,
+                               const std::string& file, int line) {
+    std::string out;
+    if (!file.empty()) {
+        out += file;
+        if (line > 0) out += ":" + std::to_string(line);
+        out += ": ";
+    }
+    if (!key.empty()) out += key + ": ";
+    return out + message;
+}
+
+std::string format_number(double value) {
+    if (std::isnan(value)) return "nan";
+    if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+    char buffer[32];
+    auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    return std::string(buffer, result.ptr);
+}
+
+}  // namespace scarasim

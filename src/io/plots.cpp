@@ -1,0 +1,388 @@
+#include "scarasim/io/plots.hpp"
+
+#include <gnuplot-iostream.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "scarasim/model/kinematics.hpp"
+#include "scarasim/model/workspace.hpp"
+
+namespace scarasim {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr size_t kMaxPlotRows = 4000;
+constexpr const char* kEnvelopePalette =
+    "set palette defined (0 '#ffffff', 1 '#c6dbef', 2 '#fdd0a2', 3 '#c7e9c0')\n"
+    "set palette maxcolors 4\nset cbrange [-0.5:3.5]\nunset colorbox\n";
+
+std::string gp_quote(const std::string& s) {  // gnuplot single-quoted string
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
+    return out + "'";
+}
+
+// A title with user text (task names with '_' or '^'), shown literally rather than as enhanced text.
+std::string gp_title(const std::string& s) { return gp_quote(s) + " noenhanced"; }
+
+std::string sh_quote(const std::string& s) {
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+struct Num {
+    double v;
+};
+std::ostream& operator<<(std::ostream& os, Num n) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.9g", n.v);
+    return os << b;
+}
+
+// At most about kMaxPlotRows evenly spaced rows, always with the last.
+std::vector<size_t> plot_indices(size_t rows) {
+    const size_t stride = std::max<size_t>(1, (rows + kMaxPlotRows - 1) / kMaxPlotRows);
+    std::vector<size_t> out;
+    for (size_t i = 0; i < rows; i += stride) out.push_back(i);
+    if (rows > 0 && out.back() != rows - 1) out.push_back(rows - 1);
+    return out;
+}
+
+void envelope_data(std::ostream& s, const RobotModel& model) {
+    const EnvelopeGrid grid = compute_envelope(model);
+    s << "$envelope << EOD\n";
+    for (int iy = 0; iy < grid.n; ++iy) {
+        for (int ix = 0; ix < grid.n; ++ix)
+            s << Num{grid.x0 + ix * grid.step} << ' ' << Num{grid.y0 + iy * grid.step} << ' ' << int(grid.at(ix, iy)) << '\n';
+        s << '\n';
+    }
+    s << "EOD\n";
+    for (int elbow = 0; elbow < 2; ++elbow) {
+        s << (elbow == 0 ? "$bound_righty" : "$bound_lefty") << " << EOD\n";
+        for (const EnvelopeCurve& c : envelope_boundary(model)) {
+            if (c.elbow != elbow) continue;
+            for (const Vec2& p : c.points) s << Num{p.x()} << ' ' << Num{p.y()} << '\n';
+            s << "\n";
+        }
+        s << "EOD\n";
+    }
+}
+
+// Plot clauses that draw the envelope (image, boundaries, legend keys).
+std::string envelope_layers(bool legend) {
+    std::string out = "$envelope using 1:2:3 with image notitle, "
+                      "$bound_righty with lines lw 1.5 lc rgb '#2171b5' title 'limit boundary, righty', "
+                      "$bound_lefty with lines lw 1.5 dt 2 lc rgb '#d94801' title 'limit boundary, lefty'";
+    if (legend)
+        out += ", keyentry with boxes fs solid 1.0 fc rgb '#c7e9c0' title 'reachable, both elbows', "
+               "keyentry with boxes fs solid 1.0 fc rgb '#c6dbef' title 'righty only', "
+               "keyentry with boxes fs solid 1.0 fc rgb '#fdd0a2' title 'lefty only'";
+    return out;
+}
+
+void xy_frame(std::ostream& s, const RobotModel& model, const std::string& title) {
+    const double r = model.reach() * 1.08;
+    s << "set title " << gp_title(title) << "\nset size ratio -1\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
+      << "set xrange [" << Num{-r} << ":" << Num{r} << "]\nset yrange [" << Num{-r} << ":" << Num{r} << "]\n"
+      << "set key outside right top box opaque\nset grid\n";
+}
+
+void reset_frame(std::ostream& s) {
+    s << "unset title\nset size noratio\nset autoscale xy\nset offsets 0, 0, 0, 0\nset key default\n"
+         "set key inside top right box opaque\n";
+}
+
+// gnuplot reports errors as '"file", line N: message' (warnings say so); it also prints notes such as
+// "100 frames in animation sequence" that are not errors.
+bool is_gnuplot_error(const std::string& line) {
+    if (line.find("arning") != std::string::npos) return false;
+    if (line.find("rror") != std::string::npos) return true;
+    const size_t at = line.find("line ");
+    return at != std::string::npos && at + 5 < line.size() && std::isdigit(static_cast<unsigned char>(line[at + 5]));
+}
+
+struct Renderer {
+    const PlotInput& in;
+    std::ostringstream s;
+    std::vector<std::pair<std::string, std::string>> outputs;  // temporary, final
+    fs::path dir;
+
+    void output(const std::string& name, const std::string& terminal) {
+        const std::string final_path = (dir / name).string();
+        outputs.emplace_back(final_path + ".tmp", final_path);
+        s << "set terminal " << terminal << "\nset output " << gp_quote(final_path + ".tmp") << "\n";
+    }
+
+    void data() {
+        envelope_data(s, *in.model);
+        if (in.plan_rows) {
+            const auto& rows = *in.plan_rows;
+            s << "$plan << EOD\n";
+            for (size_t i : plot_indices(rows.size())) {
+                const TrajectorySample& p = rows[i].sample;
+                s << Num{p.t} << ' ' << Num{rad_to_deg(p.q[0])} << ' ' << Num{rad_to_deg(p.q[1])} << ' '
+                  << Num{rad_to_deg(p.qd[0])} << ' ' << Num{rad_to_deg(p.qd[1])} << ' ' << Num{rows[i].tau[0]} << ' '
+                  << Num{rows[i].tau[1]} << ' ' << Num{p.x.x()} << ' ' << Num{p.x.y()} << '\n';
+            }
+            s << "EOD\n$unreachable << EOD\n";
+            bool any = false;
+            for (const PlanRow& r : rows)
+                if (!r.sample.reachable) {
+                    s << Num{r.sample.x.x()} << ' ' << Num{r.sample.x.y()} << '\n';
+                    any = true;
+                }
+            if (!any) s << "NaN NaN\n";
+            s << "EOD\n$targets << EOD\n";
+            for (size_t k = 0; k < in.trajectory->segments().size(); ++k) {
+                const Vec2 p = in.trajectory->sample_segment(k, in.trajectory->segments()[k].duration()).x;
+                s << Num{p.x()} << ' ' << Num{p.y()} << '\n';
+            }
+            s << "EOD\n";
+        }
+        if (in.simulation) {
+            const auto& rows = in.simulation->rows;
+            s << "$sim << EOD\n";
+            for (size_t i : plot_indices(rows.size())) {
+                const SimRow& r = rows[i];
+                s << Num{r.t} << ' ' << Num{rad_to_deg(r.q[0])} << ' ' << Num{rad_to_deg(r.q[1])} << ' '
+                  << Num{rad_to_deg(r.qd[0])} << ' ' << Num{rad_to_deg(r.qd[1])} << ' ' << Num{r.tau[0]} << ' '
+                  << Num{r.tau[1]} << ' ' << Num{r.x.x()} << ' ' << Num{r.x.y()} << ' ' << Num{r.e_xy * 1e3} << ' '
+                  << Num{rad_to_deg(r.q[0] - r.q_ref[0])} << ' ' << Num{rad_to_deg(r.q[1] - r.q_ref[1])} << '\n';
+            }
+            s << "EOD\n";
+        }
+        // The arm at evenly spaced instants: base, elbow, tip, blank line.
+        s << "$arms << EOD\n";
+        std::vector<Vec2> poses;
+        if (in.simulation && !in.simulation->rows.empty()) {
+            const auto& rows = in.simulation->rows;
+            for (int k = 0; k < 7; ++k) poses.push_back(rows[(rows.size() - 1) * static_cast<size_t>(k) / 6].q);
+        } else if (in.trajectory) {
+            for (int k = 0; k < 7; ++k) poses.push_back(in.trajectory->sample(in.trajectory->duration() * k / 6.0).q);
+        } else {
+            poses.push_back(in.start_q);
+        }
+        for (const Vec2& q : poses) {
+            const ArmPose pose = forward_kinematics(*in.model, q);
+            s << "0 0\n" << Num{pose.elbow.x()} << ' ' << Num{pose.elbow.y()} << '\n'
+              << Num{pose.tip.x()} << ' ' << Num{pose.tip.y()} << "\n\n";
+        }
+        const Vec2 start = tip_position(*in.model, in.start_q);
+        s << "EOD\n$start << EOD\n" << Num{start.x()} << ' ' << Num{start.y()} << "\nEOD\n";
+    }
+
+    void arm() {
+        output("arm.png", "pngcairo size 1100,900 enhanced font 'sans,11'");
+        xy_frame(s, *in.model, in.title + ": arm over the work envelope");
+        s << kEnvelopePalette << "plot " << envelope_layers(false);
+        if (in.plan_rows) s << ", $plan using 8:9 with lines lw 2 dt 2 lc rgb '#08519c' title 'planned tip path'";
+        if (in.simulation) s << ", $sim using 8:9 with lines lw 1.5 lc rgb '#cb181d' title 'simulated tip path'";
+        s << ", $arms with linespoints lw 3 pt 7 ps 0.9 lc rgb '#404040' title 'arm at 7 instants'"
+          << ", $start with points pt 7 ps 2 lc rgb '#238b45' title 'start'";
+        if (in.plan_rows)
+            s << ", $targets with points pt 9 ps 1.8 lc rgb '#6a51a3' title 'segment targets'"
+              << ", $unreachable with points pt 2 ps 1.2 lw 2 lc rgb '#e31a1c' title 'unreachable / elbow change'";
+        s << "\n";
+        reset_frame(s);
+    }
+
+    void envelope(const std::string& name = "envelope.png") {
+        output(name, "pngcairo size 1100,900 enhanced font 'sans,11'");
+        xy_frame(s, *in.model, "work envelope of " + in.model->parameters().name);
+        s << kEnvelopePalette << "plot " << envelope_layers(true) << "\n";
+        reset_frame(s);
+    }
+
+    void joints() {
+        if (!in.plan_rows && !in.simulation) return;
+        output("joints.png", "pngcairo size 1100,900 enhanced font 'sans,11'");
+        s << "set multiplot layout 2,1 title " << gp_title(in.title + ": joint motion") << "\nset grid\nset xlabel 't [s]'\n";
+        auto panel = [&](const char* ylabel, int c1, int c2, const char* what) {
+            s << "set ylabel '" << ylabel << "'\nplot ";
+            bool first = true;
+            auto sep = [&] { s << (first ? "" : ", "); first = false; };
+            if (in.simulation) {
+                sep();
+                s << "$sim using 1:" << c1 << " with lines lw 2 lc rgb '#cb181d' title '" << what << "_1 simulated', "
+                  << "$sim using 1:" << c2 << " with lines lw 2 lc rgb '#08519c' title '" << what << "_2 simulated'";
+            }
+            if (in.plan_rows) {
+                sep();
+                s << "$plan using 1:" << c1 << " with lines lw 1.5 dt 2 lc rgb '#fc9272' title '" << what << "_1 planned', "
+                  << "$plan using 1:" << c2 << " with lines lw 1.5 dt 2 lc rgb '#6baed6' title '" << what << "_2 planned'";
+            }
+            s << "\n";
+        };
+        panel("q [deg]", 2, 3, "q");
+        panel("dq/dt [deg/s]", 4, 5, "qd");
+        s << "unset multiplot\n";
+        reset_frame(s);
+    }
+
+    void torques() {
+        if (!in.plan_rows && !in.simulation) return;
+        output("torques.png", "pngcairo size 1100,700 enhanced font 'sans,11'");
+        s << "set title " << gp_title(in.title + ": joint torques") << "\nset offsets 0, 0, graph 0.08, graph 0.08\nset grid\nset xlabel 't [s]'\nset ylabel 'torque [N m]'\nplot ";
+        bool first = true;
+        auto sep = [&] { s << (first ? "" : ", "); first = false; };
+        if (in.simulation) {
+            sep();
+            s << "$sim using 1:6 with lines lw 2 lc rgb '#cb181d' title 'tau_1 applied', "
+              << "$sim using 1:7 with lines lw 2 lc rgb '#08519c' title 'tau_2 applied'";
+        }
+        if (in.plan_rows) {
+            sep();
+            s << "$plan using 1:6 with lines lw 1.5 dt 2 lc rgb '#fc9272' title 'tau_1 planned (inverse dynamics)', "
+              << "$plan using 1:7 with lines lw 1.5 dt 2 lc rgb '#6baed6' title 'tau_2 planned (inverse dynamics)'";
+        }
+        if (const auto& max = in.model->parameters().max_torque) {
+            s << ", " << Num{(*max)[0]} << " with lines lw 1 dt 4 lc rgb '#cb181d' title 'limit joint 1', "
+              << Num{-(*max)[0]} << " with lines lw 1 dt 4 lc rgb '#cb181d' notitle, "
+              << Num{(*max)[1]} << " with lines lw 1 dt 4 lc rgb '#08519c' title 'limit joint 2', "
+              << Num{-(*max)[1]} << " with lines lw 1 dt 4 lc rgb '#08519c' notitle";
+        }
+        s << "\n";
+        reset_frame(s);
+    }
+
+    void error() {
+        if (!in.simulation || !in.plan_rows) return;
+        output("error.png", "pngcairo size 1100,800 enhanced font 'sans,11'");
+        s << "set multiplot layout 2,1 title " << gp_title(in.title + ": tracking error (simulated - planned)")
+          << "\nset grid\nset xlabel 't [s]'\n"
+          << "set ylabel 'tip error |e_{xy}| [mm]'\nplot $sim using 1:10 with lines lw 2 lc rgb '#cb181d' title '|e_{xy}|'\n"
+          << "set ylabel 'joint error [deg]'\nplot $sim using 1:11 with lines lw 2 lc rgb '#cb181d' title 'q_1 - q_{1,ref}', "
+          << "$sim using 1:12 with lines lw 2 lc rgb '#08519c' title 'q_2 - q_{2,ref}'\nunset multiplot\n";
+        reset_frame(s);
+    }
+
+    // Phase plane of the time-optimal segments: path speed against path position with the limit curves,
+    // the profile coloured by the limit that binds.
+    void phase() {
+        if (!in.trajectory) return;
+        std::ostringstream d;
+        double offset = 0.0;
+        bool any = false;
+        d << "$phase << EOD\n";
+        for (const Segment& seg : in.trajectory->segments()) {
+            const TimeScaling* scaling = std::visit([](const auto& m) { return &m.scaling; }, seg.motion);
+            const auto* optimal = std::get_if<TimeOptimalProfile>(&scaling->profile());
+            if (!optimal) continue;
+            any = true;
+            for (const PhasePoint& p : optimal->phase()) {
+                const int code = p.binding.rfind("torque", 0) == 0 ? 1 : p.binding.rfind("velocity", 0) == 0 ? 2 : 3;
+                auto finite = [](double v) { return std::isfinite(v) ? v : NAN; };
+                d << Num{offset + p.s} << ' ' << Num{p.sd} << ' ' << Num{finite(p.sd_velocity)} << ' '
+                  << Num{finite(p.sd_dynamic)} << ' ' << Num{p.sd_controllable} << ' ' << code << '\n';
+            }
+            d << "\n";
+            offset += optimal->distance();
+        }
+        d << "EOD\n";
+        if (!any) return;
+        s << d.str();
+        output("phase.png", "pngcairo size 1100,700 enhanced font 'sans,11'");
+        s << "set title " << gp_title(in.title + ": phase plane of the time-optimal segments") << "\n"
+          << "set grid\nset xlabel 'path position s [path unit: m for Cartesian, 0..1 for joint moves]'\n"
+          << "set ylabel 'path speed ds/dt [unit/s]'\nset yrange [0:*]\nset offsets 0, 0, graph 0.1, 0\n"
+          << "set palette defined (1 '#cb181d', 2 '#2171b5', 3 '#238b45')\nset cbrange [1:3]\nunset colorbox\n"
+          << "plot $phase using 1:3 with lines lw 1.5 dt 2 lc rgb '#2171b5' title 'joint-velocity limit curve', "
+          << "$phase using 1:4 with lines lw 1.5 dt 4 lc rgb '#cb181d' title 'all limits (maximum velocity curve)', "
+          << "$phase using 1:5 with lines lw 1 lc rgb '#888888' title 'controllable (can still stop)', "
+          << "$phase using 1:2:6 with lines lw 3 lc palette notitle, "
+          << "keyentry with lines lw 3 lc rgb '#cb181d' title 'time-optimal: torque limit binds', "
+          << "keyentry with lines lw 3 lc rgb '#2171b5' title 'velocity limit binds', "
+          << "keyentry with lines lw 3 lc rgb '#238b45' title 'acceleration limit binds'\n"
+          << "set yrange [*:*]\n";
+        reset_frame(s);
+    }
+
+    void animation() {
+        if (!in.animate) return;
+        const auto* rows = in.simulation ? &in.simulation->rows : nullptr;
+        if (!rows || rows->empty()) return;
+        output("arm.gif", "gif animate delay 4 loop 0 size 640,640 font 'sans,10'");
+        const double r = in.model->reach() * 1.08;
+        s << "set size ratio -1\nset xrange [" << Num{-r} << ":" << Num{r} << "]\nset yrange [" << Num{-r} << ":" << Num{r}
+          << "]\nset grid\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset key off\n";
+        const size_t frames = std::min<size_t>(100, rows->size());
+        for (size_t k = 0; k < frames; ++k) {
+            const SimRow& row = (*rows)[(rows->size() - 1) * k / std::max<size_t>(1, frames - 1)];
+            const ArmPose pose = forward_kinematics(*in.model, row.q);
+            s << "set title " << gp_title(in.title + "  t = " + std::to_string(row.t).substr(0, 5) + " s") << "\n"
+              << "plot $bound_righty with lines lc rgb '#9ecae1', $bound_lefty with lines dt 2 lc rgb '#fdae6b'";
+            if (in.plan_rows) s << ", $plan using 8:9 with lines dt 2 lc rgb '#08519c'";
+            s << ", '-' with linespoints lw 4 pt 7 lc rgb '#404040'\n0 0\n" << Num{pose.elbow.x()} << ' '
+              << Num{pose.elbow.y()} << '\n' << Num{pose.tip.x()} << ' ' << Num{pose.tip.y()} << "\ne\n";
+        }
+        reset_frame(s);
+    }
+
+    void run() {
+        // gnuplot reads a pipe line by line and slowly: the script goes into a file it loads.
+        const fs::path log = dir / ".gnuplot.log", script = dir / ".plots.gp";
+        s << "set output\nprint 'scarasim: done'\n";
+        {
+            std::ofstream file(script, std::ios::binary);
+            file << s.str();
+            if (!file) throw std::runtime_error("cannot write " + script.string());
+        }
+        {
+            Gnuplot gp("gnuplot 2>" + sh_quote(log.string()));
+            gp << "load " << gp_quote(script.string()) << "\n";
+            gp.flush();
+        }  // waits for gnuplot to finish
+        std::error_code ec;
+        fs::remove(script, ec);
+        std::ifstream in_log(log);
+        std::string line, problems;
+        bool done = false;
+        while (std::getline(in_log, line)) {
+            if (line == "scarasim: done") done = true;
+            else if (is_gnuplot_error(line)) problems += line + "\n";
+        }
+        fs::remove(log, ec);
+        if (!done || !problems.empty()) {
+            for (const auto& [tmp, final_path] : outputs) fs::remove(tmp, ec);
+            throw std::runtime_error("gnuplot failed" + (problems.empty() ? std::string(" (is gnuplot installed?)") : ":\n" + problems));
+        }
+        for (const auto& [tmp, final_path] : outputs) fs::rename(tmp, final_path);
+    }
+};
+
+}  // namespace
+
+void render_run_plots(const PlotInput& input, const std::string& dir) {
+    Renderer r{input, {}, {}, fs::path(dir)};
+    r.data();
+    r.arm();
+    r.envelope();
+    r.joints();
+    r.torques();
+    r.error();
+    r.phase();
+    r.animation();
+    r.run();
+}
+
+void render_envelope_plot(const RobotModel& model, const std::string& png_path) {
+    PlotInput input;
+    input.model = &model;
+    const fs::path path(png_path);
+    Renderer r{input, {}, {}, path.parent_path().empty() ? fs::path(".") : path.parent_path()};
+    envelope_data(r.s, model);
+    r.envelope(path.filename().string());
+    r.run();
+}
+
+}  // namespace scarasim

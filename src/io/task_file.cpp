@@ -1,0 +1,447 @@
+#include "scarasim/io/task_file.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "scarasim/core/error.hpp"
+#include "scarasim/model/presets.hpp"
+
+namespace scarasim {
+
+namespace {
+
+using Kind = ConfigNode::Kind;
+
+const char* kind_name(Kind k) { return k == Kind::map ? "a map" : k == Kind::list ? "a list" : "a value"; }
+
+std::string shown(const ConfigNode& n) {
+    if (n.kind == Kind::scalar) return n.value.empty() ? "an empty value" : "'" + n.value + "'";
+    return kind_name(n.kind);
+}
+
+// Reads one tree into a Task, recording the line of every key it visits.
+class Reader {
+public:
+    Reader(const std::string& file, Task& task) : file_(file), task_(task) {}
+
+    [[noreturn]] void fail(const ConfigNode& n, const std::string& key, const std::string& message) const {
+        throw InputError(key, message, file_, n.line);
+    }
+
+    void visit(const ConfigNode& n, const std::string& key) { task_.lines.emplace(key, n.line); }
+
+    // Checks that a map has only the allowed keys (and is a map at all).
+    void keys(const ConfigNode& n, const std::string& key, const std::vector<std::string>& allowed) {
+        visit(n, key);
+        if (n.kind != Kind::map) fail(n, key, "expected a map, got " + shown(n));
+        for (const auto& [k, child] : n.entries) {
+            if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
+            std::string list;
+            for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+            fail(child, (key.empty() ? "" : key + ".") + k, "unknown key; expected one of: " + list);
+        }
+    }
+
+    std::string text(const ConfigNode& n, const std::string& key) {
+        visit(n, key);
+        if (n.kind != Kind::scalar || n.value.empty()) fail(n, key, "expected a text value, got " + shown(n));
+        return n.value;
+    }
+
+    std::string choice(const ConfigNode& n, const std::string& key, const std::vector<std::string>& options) {
+        const std::string value = text(n, key);
+        if (std::find(options.begin(), options.end(), value) == options.end()) {
+            std::string list;
+            for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+            fail(n, key, "'" + value + "' is not one of: " + list);
+        }
+        return value;
+    }
+
+    double number(const ConfigNode& n, const std::string& key, const std::string& unit) {
+        visit(n, key);
+        const std::string what = "expected a number" + (unit.empty() ? std::string() : " [" + unit + "]");
+        if (n.kind != Kind::scalar) fail(n, key, what + ", got " + shown(n));
+        const std::string& s = n.value;
+        double value = 0.0;
+        const char* begin = s.data() + (s.size() > 1 && s[0] == '+' ? 1 : 0);
+        const auto [end, ec] = std::from_chars(begin, s.data() + s.size(), value);
+        if (ec != std::errc() || end != s.data() + s.size() || s.empty())
+            fail(n, key, what + ", got " + shown(n));
+        if (!std::isfinite(value)) fail(n, key, "'" + s + "' is not a finite number; " + what);
+        return value;
+    }
+
+    double positive(const ConfigNode& n, const std::string& key, const std::string& unit) {
+        const double v = number(n, key, unit);
+        if (!(v > 0.0)) fail(n, key, format_number(v) + " must be > 0 [" + unit + "]");
+        return v;
+    }
+
+    double non_negative(const ConfigNode& n, const std::string& key, const std::string& unit) {
+        const double v = number(n, key, unit);
+        if (v < 0.0) fail(n, key, format_number(v) + " must be >= 0 [" + unit + "]");
+        return v;
+    }
+
+    std::vector<double> numbers(const ConfigNode& n, const std::string& key, const std::string& unit) {
+        visit(n, key);
+        if (n.kind != Kind::list) fail(n, key, "expected a list of numbers [" + unit + "], got " + shown(n));
+        std::vector<double> out;
+        for (size_t i = 0; i < n.items.size(); ++i)
+            out.push_back(number(n.items[i], key + "[" + std::to_string(i) + "]", unit));
+        return out;
+    }
+
+    Vec2 vec2(const ConfigNode& n, const std::string& key, const std::string& unit) {
+        const auto v = numbers(n, key, unit);
+        if (v.size() != 2) fail(n, key, "expected 2 numbers [" + unit + "], got " + std::to_string(v.size()));
+        return Vec2(v[0], v[1]);
+    }
+
+    Vec2 positive2(const ConfigNode& n, const std::string& key, const std::string& unit) {
+        const Vec2 v = vec2(n, key, unit);
+        for (int j = 0; j < 2; ++j)
+            if (!(v[j] > 0.0)) fail(n, key, "element " + std::to_string(j) + " = " + format_number(v[j]) + " must be > 0 [" + unit + "]");
+        return v;
+    }
+
+    // [[x, y], ...] or the INI form x1, y1, x2, y2, ...
+    std::vector<Vec2> points(const ConfigNode& n, const std::string& key) {
+        visit(n, key);
+        if (n.kind != Kind::list || n.items.empty()) fail(n, key, "expected a list of points [m], got " + shown(n));
+        std::vector<Vec2> out;
+        if (n.items.front().kind == Kind::list) {
+            for (size_t i = 0; i < n.items.size(); ++i) out.push_back(vec2(n.items[i], key + "[" + std::to_string(i) + "]", "m"));
+            return out;
+        }
+        const auto flat = numbers(n, key, "m");
+        if (flat.size() % 2 != 0) fail(n, key, "expected x, y pairs [m], got " + std::to_string(flat.size()) + " numbers");
+        for (size_t i = 0; i < flat.size(); i += 2) out.emplace_back(flat[i], flat[i + 1]);
+        return out;
+    }
+
+    bool boolean(const ConfigNode& n, const std::string& key) {
+        const std::string v = text(n, key);
+        if (v == "true" || v == "yes" || v == "on" || v == "1") return true;
+        if (v == "false" || v == "no" || v == "off" || v == "0") return false;
+        fail(n, key, "'" + v + "' is not a boolean; expected true or false");
+    }
+
+    Elbow elbow(const ConfigNode& n, const std::string& key) {
+        return choice(n, key, {"righty", "lefty"}) == "righty" ? Elbow::righty : Elbow::lefty;
+    }
+
+    RobotParameters robot(const ConfigNode& n, const std::string& key, RobotParameters base, bool allow_preset);
+    void start(const ConfigNode& n);
+    MotionSpec motion(const ConfigNode& n, const std::string& key);
+    void simulate(const ConfigNode& n);
+    void output(const ConfigNode& n);
+
+private:
+    const std::string& file_;
+    Task& task_;
+};
+
+RobotParameters Reader::robot(const ConfigNode& n, const std::string& key, RobotParameters p, bool allow_preset) {
+    std::vector<std::string> allowed = {"links", "gravity", "joint_limits", "max_velocity", "max_acceleration",
+                                        "max_torque", "friction", "payload"};
+    if (allow_preset) allowed.insert(allowed.begin(), "preset");
+    keys(n, key, allowed);
+    if (const ConfigNode* preset = n.find("preset")) {
+        const std::string name = text(*preset, key + ".preset");
+        auto found = find_preset(name);
+        if (!found) {
+            std::string names;
+            for (const Preset& pr : presets()) names += (names.empty() ? "" : ", ") + pr.name;
+            fail(*preset, key + ".preset", "unknown preset '" + name + "'; expected one of " + names);
+        }
+        p = *found;
+    }
+    const std::string base_name = p.name;
+    bool changed = false;
+    if (const ConfigNode* links = n.find("links")) {
+        const std::string k = key + ".links";
+        visit(*links, k);
+        if (links->kind != Kind::list || links->items.size() != 2)
+            fail(*links, k, "expected a list of exactly two links, base to tip, got " +
+                                (links->kind == Kind::list ? std::to_string(links->items.size()) + " links" : shown(*links)));
+        for (size_t i = 0; i < 2; ++i) {
+            const ConfigNode& l = links->items[i];
+            const std::string lk = k + "[" + std::to_string(i) + "]";
+            keys(l, lk, {"length", "com", "mass", "inertia"});
+            Link& link = p.links[i];
+            if (auto* v = l.find("length")) link.length = number(*v, lk + ".length", "m");
+            if (auto* v = l.find("com")) link.com = number(*v, lk + ".com", "m");
+            if (auto* v = l.find("mass")) link.mass = number(*v, lk + ".mass", "kg");
+            if (auto* v = l.find("inertia")) link.inertia = number(*v, lk + ".inertia", "kg m^2");
+        }
+        changed = true;
+    }
+    if (auto* v = n.find("gravity")) { p.gravity = vec2(*v, key + ".gravity", "m/s^2"); changed = true; }
+    if (auto* v = n.find("joint_limits")) {
+        const std::string k = key + ".joint_limits";
+        std::vector<double> flat;
+        visit(*v, k);
+        if (v->kind == Kind::list && !v->items.empty() && v->items.front().kind == Kind::list) {
+            if (v->items.size() != 2) fail(*v, k, "expected two [min, max] pairs [deg]");
+            for (size_t j = 0; j < 2; ++j) {
+                const Vec2 pair = vec2(v->items[j], k + "[" + std::to_string(j) + "]", "deg");
+                flat.push_back(pair[0]);
+                flat.push_back(pair[1]);
+            }
+        } else {
+            flat = numbers(*v, k, "deg");
+            if (flat.size() != 4) fail(*v, k, "expected [[q1 min, q1 max], [q2 min, q2 max]] [deg]");
+        }
+        p.q_min = deg_to_rad(Vec2(flat[0], flat[2]));
+        p.q_max = deg_to_rad(Vec2(flat[1], flat[3]));
+        changed = true;
+    }
+    if (auto* v = n.find("max_velocity")) { p.max_velocity = deg_to_rad(positive2(*v, key + ".max_velocity", "deg/s")); changed = true; }
+    if (auto* v = n.find("max_acceleration")) { p.max_acceleration = deg_to_rad(positive2(*v, key + ".max_acceleration", "deg/s^2")); changed = true; }
+    if (auto* v = n.find("max_torque")) { p.max_torque = positive2(*v, key + ".max_torque", "N m"); changed = true; }
+    if (auto* f = n.find("friction")) {
+        const std::string k = key + ".friction";
+        keys(*f, k, {"viscous", "coulomb", "smoothing"});
+        if (auto* v = f->find("viscous")) p.friction.viscous = vec2(*v, k + ".viscous", "N m s/rad");
+        if (auto* v = f->find("coulomb")) p.friction.coulomb = vec2(*v, k + ".coulomb", "N m");
+        if (auto* v = f->find("smoothing")) p.friction.coulomb_smoothing = deg_to_rad(positive(*v, k + ".smoothing", "deg/s"));
+        changed = true;
+    }
+    if (auto* v = n.find("payload")) { p.payload = non_negative(*v, key + ".payload", "kg"); changed = true; }
+    if (changed) p.name = base_name == "custom" ? "custom" : base_name + " (modified)";
+    return p;
+}
+
+void Reader::start(const ConfigNode& n) {
+    keys(n, "start", {"q", "xy", "elbow", "qd"});
+    if (n.find("q") && n.find("xy")) fail(n, "start", "give either q (joint angles) or xy (tip point), not both");
+    if (auto* v = n.find("q")) task_.start.q = deg_to_rad(vec2(*v, "start.q", "deg"));
+    if (auto* v = n.find("xy")) task_.start.xy = vec2(*v, "start.xy", "m");
+    if (auto* v = n.find("elbow")) {
+        if (!n.find("xy")) fail(*v, "start.elbow", "elbow goes with xy; joint angles q fix the elbow already");
+        task_.start.elbow = elbow(*v, "start.elbow");
+    }
+    if (auto* v = n.find("qd")) task_.start_qd = deg_to_rad(vec2(*v, "start.qd", "deg/s"));
+}
+
+MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
+    visit(n, key);
+    if (n.kind != Kind::map) fail(n, key, "expected a map with a type, got " + shown(n));
+    const ConfigNode* type = n.find("type");
+    if (!type) fail(n, key + ".type", "missing; expected joint, line, arc, circle, rectangle, polyline, bezier or dwell");
+    MotionSpec m;
+    m.key = key;
+    m.type = choice(*type, key + ".type", {"joint", "line", "arc", "circle", "rectangle", "polyline", "bezier", "dwell"});
+    const std::vector<std::string> timing = {"duration", "profile", "speed", "accel", "jerk", "grid"};
+    std::vector<std::string> allowed = {"type"};
+    auto allow = [&](std::initializer_list<const char*> more) { allowed.insert(allowed.end(), more.begin(), more.end()); };
+    if (m.type == "dwell") allow({"duration"});
+    else if (m.type == "joint") allow({"to", "duration", "profile", "jerk", "grid"});
+    else {
+        allowed.insert(allowed.end(), timing.begin(), timing.end());
+        allow({"elbow"});
+        if (m.type == "line") allow({"to"});
+        if (m.type == "arc") allow({"to", "center", "direction"});
+        if (m.type == "circle") allow({"center", "radius", "direction"});
+        if (m.type == "rectangle") allow({"center", "size", "rotation", "corner_radius", "direction"});
+        if (m.type == "polyline") allow({"points", "corner_radius"});
+        if (m.type == "bezier") allow({"points"});
+    }
+    keys(n, key, allowed);
+    auto require = [&](const char* k) -> const ConfigNode& {
+        const ConfigNode* v = n.find(k);
+        if (!v) fail(n, key + "." + k, std::string("missing; a ") + m.type + " move needs it");
+        return *v;
+    };
+    if (m.type == "joint") {
+        const ConfigNode& to = require("to");
+        keys(to, key + ".to", {"q", "xy", "elbow"});
+        if (!!to.find("q") == !!to.find("xy")) fail(to, key + ".to", "give either q (joint angles, deg) or xy (tip point, m)");
+        if (auto* v = to.find("q")) m.to.q = deg_to_rad(vec2(*v, key + ".to.q", "deg"));
+        if (auto* v = to.find("xy")) m.to.xy = vec2(*v, key + ".to.xy", "m");
+        if (auto* v = to.find("elbow")) {
+            if (m.to.q) fail(*v, key + ".to.elbow", "elbow goes with xy; joint angles fix the elbow already");
+            m.to.elbow = elbow(*v, key + ".to.elbow");
+        }
+    }
+    if (m.type == "line" || m.type == "arc") m.to.xy = vec2(require("to"), key + ".to", "m");
+    if (auto* v = n.find("elbow")) m.to.elbow = elbow(*v, key + ".elbow");
+    if (m.type == "arc" || m.type == "circle") m.center = vec2(require("center"), key + ".center", "m");
+    if (m.type == "rectangle") {
+        if (auto* v = n.find("center")) m.center = vec2(*v, key + ".center", "m");
+        m.size = positive2(require("size"), key + ".size", "m");
+        if (auto* v = n.find("rotation")) m.rotation = deg_to_rad(number(*v, key + ".rotation", "deg"));
+    }
+    if (auto* v = n.find("direction")) m.clockwise = choice(*v, key + ".direction", {"ccw", "cw"}) == "cw";
+    if (auto* v = n.find("radius")) m.radius = positive(*v, key + ".radius", "m");
+    if (auto* v = n.find("corner_radius")) m.corner_radius = non_negative(*v, key + ".corner_radius", "m");
+    if (m.type == "polyline" || m.type == "bezier") {
+        m.points = points(require("points"), key + ".points");
+        if (m.type == "bezier" && m.points.size() != 2 && m.points.size() != 3)
+            fail(*n.find("points"), key + ".points",
+                 "a Bezier path takes 2 (quadratic) or 3 (cubic) points after the start, got " + std::to_string(m.points.size()));
+    }
+    const bool joint = m.type == "joint";
+    if (m.type == "dwell") m.duration = non_negative(require("duration"), key + ".duration", "s");
+    else if (auto* v = n.find("duration")) m.duration = positive(*v, key + ".duration", "s");
+    if (auto* v = n.find("speed")) m.speed = positive(*v, key + ".speed", "m/s");
+    if (auto* v = n.find("accel")) m.accel = positive(*v, key + ".accel", "m/s^2");
+    if (auto* v = n.find("jerk")) {
+        const double j = positive(*v, key + ".jerk", joint ? "deg/s^3" : "m/s^3");
+        m.jerk = joint ? deg_to_rad(j) : j;
+    }
+    if (auto* v = n.find("profile")) {
+        const std::string p = choice(*v, key + ".profile", {"cubic", "quintic", "trapezoid", "scurve", "time_optimal"});
+        m.profile = p == "cubic" ? ProfileKind::cubic : p == "quintic" ? ProfileKind::quintic
+                  : p == "trapezoid" ? ProfileKind::trapezoid : p == "scurve" ? ProfileKind::scurve
+                  : ProfileKind::time_optimal;
+    }
+    if (auto* v = n.find("grid")) {
+        const double g = number(*v, key + ".grid", "intervals");
+        if (g != std::floor(g) || g < 10 || g > 1000000)
+            fail(*v, key + ".grid", format_number(g) + " is not a whole number of intervals in [10, 1000000]");
+        m.grid = static_cast<int>(g);
+    }
+    return m;
+}
+
+void Reader::simulate(const ConfigNode& n) {
+    keys(n, "simulate", {"controller", "gains", "duration", "rate", "rtol", "atol", "method", "initial", "controller_model"});
+    SimulateSpec& s = task_.simulate;
+    if (auto* v = n.find("controller")) {
+        const std::string c = choice(*v, "simulate.controller", {"none", "feedforward", "pd", "computed_torque"});
+        s.controller = c == "none" ? ControllerKind::none : c == "feedforward" ? ControllerKind::feedforward
+                     : c == "pd" ? ControllerKind::pd : ControllerKind::computed_torque;
+    }
+    if (auto* g = n.find("gains")) {
+        keys(*g, "simulate.gains", {"kp", "kd"});
+        auto gains = [&](const ConfigNode& v, const std::string& k) {
+            const Vec2 x = vec2(v, k, "");
+            if ((x.array() < 0.0).any()) fail(v, k, "gains must be >= 0");
+            return x;
+        };
+        if (auto* v = g->find("kp")) s.kp = gains(*v, "simulate.gains.kp");
+        if (auto* v = g->find("kd")) s.kd = gains(*v, "simulate.gains.kd");
+    }
+    if (auto* v = n.find("duration")) s.duration = positive(*v, "simulate.duration", "s");
+    if (auto* v = n.find("rate")) {
+        s.rate = positive(*v, "simulate.rate", "1/s");
+        if (s.rate > 1e6) fail(*v, "simulate.rate", format_number(s.rate) + " rows per second is more than 1e6");
+    }
+    if (auto* v = n.find("rtol")) {
+        s.rtol = positive(*v, "simulate.rtol", "");
+        if (s.rtol >= 1.0 || s.rtol < 1e-15) fail(*v, "simulate.rtol", format_number(s.rtol) + " is outside [1e-15, 1)");
+    }
+    if (auto* v = n.find("atol")) s.atol = positive(*v, "simulate.atol", "");
+    if (auto* v = n.find("method"))
+        s.method = choice(*v, "simulate.method", {"bdf", "adams"}) == "bdf" ? IntegratorMethod::bdf : IntegratorMethod::adams;
+    if (auto* i = n.find("initial")) {
+        keys(*i, "simulate.initial", {"q", "qd"});
+        if (auto* v = i->find("q")) s.initial_q = deg_to_rad(vec2(*v, "simulate.initial.q", "deg"));
+        if (auto* v = i->find("qd")) s.initial_qd = deg_to_rad(vec2(*v, "simulate.initial.qd", "deg/s"));
+    }
+    if (auto* v = n.find("controller_model")) s.controller_robot = robot(*v, "simulate.controller_model", task_.robot, false);
+}
+
+void Reader::output(const ConfigNode& n) {
+    keys(n, "output", {"dir", "plots"});
+    if (auto* v = n.find("dir")) task_.output.dir = text(*v, "output.dir");
+    if (auto* v = n.find("plots")) task_.output.plots = boolean(*v, "output.plots");
+}
+
+std::string stem_of(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+    const size_t dot = name.find_last_of('.');
+    return dot == std::string::npos || dot == 0 ? name : name.substr(0, dot);
+}
+
+}  // namespace
+
+TaskFormat task_format_of(const std::string& path) {
+    auto ends = [&](const std::string& ext) {
+        return path.size() > ext.size() && std::equal(ext.rbegin(), ext.rend(), path.rbegin(),
+                                                      [](char a, char b) { return a == std::tolower(static_cast<unsigned char>(b)); });
+    };
+    if (ends(".yaml") || ends(".yml")) return TaskFormat::yaml;
+    if (ends(".ini")) return TaskFormat::ini;
+    throw InputError("", "unknown task file type; expected .yaml, .yml or .ini", path);
+}
+
+Task task_from_tree(const ConfigNode& root, const std::string& file) {
+    Task task;
+    task.file = file;
+    task.name = stem_of(file);
+    Reader r(file, task);
+    r.keys(root, "", {"name", "robot", "start", "motion", "simulate", "output"});
+    if (auto* v = root.find("name")) {
+        task.name = r.text(*v, "name");
+        if (task.name.find_first_of("/\\") != std::string::npos || task.name == "." || task.name == "..")
+            r.fail(*v, "name", "'" + task.name + "' cannot name a folder; use letters, digits, - and _");
+    }
+    task.robot = *find_preset(default_preset_name());
+    if (auto* v = root.find("robot")) task.robot = r.robot(*v, "robot", task.robot, true);
+    try {
+        validate(task.robot);
+    } catch (const InputError& e) {
+        throw e.located(file, task.line_of(e.key()));
+    }
+    if (auto* v = root.find("start")) r.start(*v);
+    if (auto* v = root.find("motion")) {
+        r.visit(*v, "motion");
+        if (v->kind != ConfigNode::Kind::list) r.fail(*v, "motion", "expected a list of motion segments, got " + shown(*v));
+        for (size_t i = 0; i < v->items.size(); ++i)
+            task.motion.push_back(r.motion(v->items[i], "motion[" + std::to_string(i) + "]"));
+    }
+    if (auto* v = root.find("simulate")) r.simulate(*v);
+    if (task.simulate.controller_robot) {
+        try {
+            validate(*task.simulate.controller_robot);
+        } catch (const InputError& e) {
+            std::string key = e.key();
+            if (key.rfind("robot", 0) == 0) key = "simulate.controller_model" + key.substr(5);
+            throw InputError(key, e.message(), file, task.line_of(key));
+        }
+    }
+    if (auto* v = root.find("output")) r.output(*v);
+    if (task.motion.empty() && !task.simulate.duration)
+        throw InputError("simulate.duration", "missing; a task without motion needs a simulation duration [s]", file,
+                         task.line_of("simulate"));
+    if (task.simulate.controller == ControllerKind::none && !task.simulate.duration)
+        throw InputError("simulate.duration", "missing; controller none needs a simulation duration [s]", file,
+                         task.line_of("simulate"));
+    const double rows = task.simulate.duration.value_or(0.0) * task.simulate.rate;
+    if (rows > kMaxOutputRows)
+        throw InputError("simulate.rate", "duration x rate = " + format_number(rows) + " rows is more than " +
+                                              format_number(kMaxOutputRows), file, task.line_of("simulate.rate"));
+    return task;
+}
+
+Task parse_task(const std::string& text, const std::string& file, TaskFormat format) {
+    try {
+        const ConfigNode root = format == TaskFormat::yaml ? parse_yaml(text, file) : parse_ini(text, file);
+        Task task = task_from_tree(root, file);
+        task.format = format;
+        return task;
+    } catch (const InputError& e) {
+        if (format == TaskFormat::yaml) throw;
+        throw InputError(ini_key_of(e.key()), e.message(), e.file(), e.line());
+    }
+}
+
+Task load_task(const std::string& path) {
+    const TaskFormat format = task_format_of(path);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError("", "cannot open the task file", path);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_task(text.str(), path, format);
+}
+
+}  // namespace scarasim

@@ -1,5 +1,0 @@
-#include <iostream>
-
-#include "scarasim/cli.hpp"
-
-int main(int argc, char** argv) { return scarasim::run_cli(argc, argv, std::cout, std::cerr); }

@@ -1,0 +1,45 @@
+#include "scarasim/sim/controller.hpp"
+
+#include "scarasim/model/dynamics.hpp"
+
+namespace scarasim {
+
+const char* to_string(ControllerKind kind) {
+    switch (kind) {
+        case ControllerKind::none: return "none";
+        case ControllerKind::feedforward: return "feedforward";
+        case ControllerKind::pd: return "pd";
+        case ControllerKind::computed_torque: return "computed_torque";
+    }
+    return "?";
+}
+
+Controller::Controller(ControllerKind kind, const RobotModel& model, Vec2 kp, Vec2 kd, const Trajectory* reference,
+                       Vec2 rest_q)
+    : kind_(kind), model_(model), kp_(kp), kd_(kd), reference_(reference), rest_q_(rest_q) {}
+
+TrajectorySample Controller::reference(double t) const {
+    if (reference_) return reference_->sample(t);
+    TrajectorySample rest;
+    rest.t = t;
+    rest.q = rest_q_;
+    return rest;
+}
+
+Vec2 Controller::torque(double t, const Vec2& q, const Vec2& qd) const {
+    if (kind_ == ControllerKind::none) return Vec2::Zero();
+    const TrajectorySample r = reference(t);
+    switch (kind_) {
+        case ControllerKind::feedforward: return inverse_dynamics(model_, r.q, r.qd, r.qdd);
+        case ControllerKind::pd:
+            return kp_.cwiseProduct(r.q - q) + kd_.cwiseProduct(r.qd - qd) + gravity_torque(model_, q);
+        case ControllerKind::computed_torque: {
+            const Vec2 v = r.qdd + kd_.cwiseProduct(r.qd - qd) + kp_.cwiseProduct(r.q - q);
+            return inverse_dynamics(model_, q, qd, v);
+        }
+        case ControllerKind::none: break;
+    }
+    return Vec2::Zero();
+}
+
+}  // namespace scarasim

@@ -1,0 +1,134 @@
+#include "scarasim/sim/cvode_integrator.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "small_dense_solver.hpp"
+#include "small_vector_operations.hpp"
+
+namespace scarasim {
+
+namespace {
+
+void check_flag(int flag, const char* call, const std::string& detail = {}) {
+    if (flag < 0)
+        throw std::runtime_error(std::string(call) + " failed with flag " + std::to_string(flag) +
+                                 (detail.empty() ? "" : ": " + detail));
+}
+
+template <typename T>
+T* check_pointer(T* pointer, const char* call) {
+    if (pointer == nullptr) throw std::runtime_error(std::string(call) + " returned no object");
+    return pointer;
+}
+
+// Owners of each SUNDIALS object, released in reverse order of creation.
+struct ContextDeleter { void operator()(SUNContext c) const { SUNContext_Free(&c); } };
+struct VectorDeleter { void operator()(_generic_N_Vector* v) const { N_VDestroy(v); } };
+struct MatrixDeleter { void operator()(_generic_SUNMatrix* m) const { SUNMatDestroy(m); } };
+struct SolverDeleter { void operator()(_generic_SUNLinearSolver* s) const { SUNLinSolFree(s); } };
+struct CvodeDeleter { void operator()(void* mem) const { CVodeFree(&mem); } };
+
+}  // namespace
+
+struct CvodeIntegrator::Impl {
+    OdeSystem& system;
+    std::unique_ptr<_SUNContext, ContextDeleter> context;
+    std::unique_ptr<_generic_N_Vector, VectorDeleter> y;
+    std::unique_ptr<_generic_SUNMatrix, MatrixDeleter> matrix;
+    std::unique_ptr<_generic_SUNLinearSolver, SolverDeleter> solver;
+    std::unique_ptr<void, CvodeDeleter> cvode;
+    std::string last_error;
+    bool initialised = false;
+    double rtol, atol;
+    int method;
+    long max_steps = 100000;
+
+    explicit Impl(OdeSystem& s) : system(s) {}
+
+    static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
+        static_cast<Impl*>(user)->system.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+        return 0;
+    }
+    static int roots(realtype t, N_Vector y, realtype* g, void* user) {
+        static_cast<Impl*>(user)->system.roots(t, N_VGetArrayPointer(y), g);
+        return 0;
+    }
+    static void on_error(int, const char* module, const char* function, char* message, void* user) {
+        static_cast<Impl*>(user)->last_error = std::string(module) + "/" + function + ": " + message;
+    }
+};
+
+CvodeIntegrator::CvodeIntegrator(OdeSystem& system, Method method, double rtol, double atol)
+    : impl_(std::make_unique<Impl>(system)) {
+    SUNContext context = nullptr;
+    check_flag(SUNContext_Create(nullptr, &context), "SUNContext_Create");
+    impl_->context.reset(context);
+    impl_->rtol = rtol;
+    impl_->atol = atol;
+    impl_->method = method == Method::bdf ? CV_BDF : CV_ADAMS;
+    const int n = system.size();
+    impl_->y.reset(check_pointer(N_VNew_Serial(n, context), "N_VNew_Serial"));
+    use_small_vector_operations(impl_->y.get());
+    impl_->matrix.reset(check_pointer(SUNDenseMatrix(n, n, context), "SUNDenseMatrix"));
+    SUNLinearSolver solver = small_dense_solver(n, context);
+    if (!solver) solver = check_pointer(SUNLinSol_Dense(impl_->y.get(), impl_->matrix.get(), context), "SUNLinSol_Dense");
+    impl_->solver.reset(solver);
+}
+
+CvodeIntegrator::~CvodeIntegrator() = default;
+
+void CvodeIntegrator::set_max_steps(long steps) { impl_->max_steps = steps; }
+
+void CvodeIntegrator::reset(double t0, const double* y0) {
+    Impl& d = *impl_;
+    std::copy(y0, y0 + d.system.size(), N_VGetArrayPointer(d.y.get()));
+    d.cvode.reset(check_pointer(CVodeCreate(d.method, d.context.get()), "CVodeCreate"));
+    void* mem = d.cvode.get();
+    check_flag(CVodeSetErrHandlerFn(mem, &Impl::on_error, &d), "CVodeSetErrHandlerFn");
+    check_flag(CVodeInit(mem, &Impl::rhs, t0, d.y.get()), "CVodeInit");
+    check_flag(CVodeSetUserData(mem, &d), "CVodeSetUserData");
+    check_flag(CVodeSStolerances(mem, d.rtol, d.atol), "CVodeSStolerances");
+    check_flag(CVodeSetLinearSolver(mem, d.solver.get(), d.matrix.get()), "CVodeSetLinearSolver");
+    check_flag(CVodeSetMaxNumSteps(mem, d.max_steps), "CVodeSetMaxNumSteps");
+    if (d.system.root_count() > 0) check_flag(CVodeRootInit(mem, d.system.root_count(), &Impl::roots), "CVodeRootInit");
+    d.initialised = true;
+}
+
+CvodeIntegrator::Outcome CvodeIntegrator::advance(double t_out, double& t, double* y, int* root_signs) {
+    Impl& d = *impl_;
+    if (!d.initialised) throw std::logic_error("CvodeIntegrator::advance before reset");
+    realtype reached = 0.0;
+    const int flag = CVode(d.cvode.get(), t_out, d.y.get(), &reached, CV_NORMAL);
+    check_flag(flag, "CVode", d.last_error);
+    t = reached;
+    std::copy(N_VGetArrayPointer(d.y.get()), N_VGetArrayPointer(d.y.get()) + d.system.size(), y);
+    if (flag == CV_ROOT_RETURN) {
+        if (root_signs) check_flag(CVodeGetRootInfo(d.cvode.get(), root_signs), "CVodeGetRootInfo");
+        return Outcome::root;
+    }
+    return Outcome::reached;
+}
+
+IntegratorStats CvodeIntegrator::stats() const {
+    IntegratorStats s;
+    void* mem = impl_->cvode.get();
+    if (!mem) return s;
+    long lin_rhs = 0;
+    check_flag(CVodeGetNumSteps(mem, &s.steps), "CVodeGetNumSteps");
+    check_flag(CVodeGetNumRhsEvals(mem, &s.rhs_evaluations), "CVodeGetNumRhsEvals");
+    check_flag(CVodeGetNumLinRhsEvals(mem, &lin_rhs), "CVodeGetNumLinRhsEvals");
+    check_flag(CVodeGetNumJacEvals(mem, &s.jacobian_evaluations), "CVodeGetNumJacEvals");
+    check_flag(CVodeGetNumErrTestFails(mem, &s.error_test_failures), "CVodeGetNumErrTestFails");
+    check_flag(CVodeGetNumNonlinSolvConvFails(mem, &s.nonlinear_failures), "CVodeGetNumNonlinSolvConvFails");
+    s.rhs_evaluations += lin_rhs;
+    return s;
+}
+
+}  // namespace scarasim

@@ -1,0 +1,115 @@
+#include "scarasim/sim/simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "scarasim/model/dynamics.hpp"
+#include "scarasim/model/kinematics.hpp"
+
+namespace scarasim {
+
+ArmOde::ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots)
+    : plant_(plant), controller_(controller), limits_(joint_limit_roots) {}
+
+Vec2 ArmOde::saturate(const Vec2& tau) const {
+    const auto& max = plant_.parameters().max_torque;
+    return max ? Vec2(tau.cwiseMax(-*max).cwiseMin(*max)) : tau;
+}
+
+Vec2 ArmOde::applied_torque(double t, const Vec2& q, const Vec2& qd) const {
+    return saturate(controller_.torque(t, q, qd));
+}
+
+void ArmOde::rhs(double t, const double* y, double* ydot) {
+    const Vec2 q(y[0], y[1]), qd(y[2], y[3]);
+    const Vec2 qdd = forward_dynamics(plant_, q, qd, applied_torque(t, q, qd));
+    ydot[0] = qd[0];
+    ydot[1] = qd[1];
+    ydot[2] = qdd[0];
+    ydot[3] = qdd[1];
+}
+
+void ArmOde::roots(double, const double* y, double* g) {
+    for (int j = 0; j < 2; ++j) {
+        g[2 * j] = y[j] - plant_.q_min()[j];
+        g[2 * j + 1] = plant_.q_max()[j] - y[j];
+    }
+}
+
+SimulationResult simulate(const RobotModel& plant, const Controller& controller, const Vec2& q0, const Vec2& qd0,
+                          const SimulationOptions& options) {
+    const auto started = std::chrono::steady_clock::now();
+    SimulationResult result;
+    const bool limits = options.stop_at_joint_limits;
+    if (limits && !within_joint_limits(plant, q0, 0.0))
+        throw std::invalid_argument("the initial joint angles are outside the joint limits");
+    ArmOde ode(plant, controller, limits && !(q0.array() == plant.q_min().array()).any() &&
+                                      !(q0.array() == plant.q_max().array()).any());
+    CvodeIntegrator integrator(ode, options.method, options.rtol, options.atol);
+    double y[4] = {q0[0], q0[1], qd0[0], qd0[1]};
+    integrator.reset(0.0, y);
+
+    const bool torque_free = controller.kind() == ControllerKind::none && plant.friction().viscous.isZero(0.0) &&
+                             plant.friction().coulomb.isZero(0.0);
+    const double e0 = total_energy(plant, q0, qd0);
+    double max_energy_error = 0.0, max_kinetic = 0.0;
+
+    auto record = [&](double t) {
+        SimRow row;
+        row.t = t;
+        row.q = Vec2(y[0], y[1]);
+        row.qd = Vec2(y[2], y[3]);
+        const Vec2 commanded = controller.torque(t, row.q, row.qd);
+        row.tau = ode.saturate(commanded);
+        if (commanded != row.tau) result.saturated = true;
+        row.qdd = forward_dynamics(plant, row.q, row.qd, row.tau);
+        row.x = tip_position(plant, row.q);
+        row.xd = jacobian(plant, row.q) * row.qd;
+        row.energy = total_energy(plant, row.q, row.qd);
+        if (controller.has_reference()) {
+            const TrajectorySample ref = controller.reference(t);
+            row.q_ref = ref.q;
+            row.x_ref = tip_position(plant, ref.q);
+            row.e_xy = (row.x - row.x_ref).norm();
+            result.max_e_xy = std::max(result.max_e_xy, row.e_xy);
+            result.max_joint_error = result.max_joint_error.cwiseMax((row.q - row.q_ref).cwiseAbs());
+        }
+        max_energy_error = std::max(max_energy_error, std::abs(row.energy - e0));
+        max_kinetic = std::max(max_kinetic, kinetic_energy(plant, row.q, row.qd));
+        result.rows.push_back(row);
+    };
+
+    const long n = static_cast<long>(std::floor(options.duration * options.rate + 1e-9));
+    const bool extra_end = options.duration - static_cast<double>(n) / options.rate > 1e-9 / options.rate;
+    result.rows.reserve(static_cast<size_t>(n) + 2);
+    record(0.0);
+    try {
+        for (long k = 1; k <= n + (extra_end ? 1 : 0); ++k) {
+            const double t_out = k <= n ? static_cast<double>(k) / options.rate : options.duration;
+            double t = 0.0;
+            int signs[4] = {0, 0, 0, 0};
+            const auto outcome = integrator.advance(t_out, t, y, signs);
+            record(t);
+            if (outcome == CvodeIntegrator::Outcome::root) {
+                for (int i = 0; i < 4; ++i) {
+                    if (signs[i] == 0) continue;
+                    const int joint = i / 2;
+                    const double position = i % 2 == 0 ? plant.q_min()[joint] : plant.q_max()[joint];
+                    result.limit_event = JointLimitEvent{t, joint, position, y[2 + joint]};
+                    break;
+                }
+                break;
+            }
+        }
+    } catch (const std::runtime_error& e) {
+        result.error = e.what();
+    }
+    result.stats = integrator.stats();
+    if (torque_free) result.energy_drift = max_energy_error / std::max({std::abs(e0), max_kinetic, 1e-300});
+    result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return result;
+}
+
+}  // namespace scarasim
