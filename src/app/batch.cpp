@@ -64,11 +64,12 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
         try {
             tasks[i] = load_task(o.file);
             o.name = tasks[i]->name;
-        } catch (const InputError& e) {
+        } catch (...) {
+            const ErrorOutcome e = outcome_of(std::current_exception());
             o.name = o.file;
-            o.status = "invalid";
-            o.exit_code = 2;
-            o.error = e.what();
+            o.status = e.status;
+            o.exit_code = e.exit_code;
+            o.error = e.message;
             continue;
         }
         const int n = used[o.name]++;
@@ -97,10 +98,11 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
                         o.peak_tau2 = r.plan->peak_tau[1];
                     }
                     if (r.simulation) o.max_e_xy = r.simulation->max_e_xy;
-                } catch (const std::exception& e) {
-                    o.status = "failed";
-                    o.exit_code = dynamic_cast<const InputError*>(&e) ? 2 : 1;
-                    o.error = e.what();
+                } catch (...) {
+                    const ErrorOutcome e = outcome_of(std::current_exception());
+                    o.status = e.status;
+                    o.exit_code = e.exit_code;
+                    o.error = e.message;
                 }
             }
             const size_t done = ++finished;

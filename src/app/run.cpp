@@ -276,12 +276,9 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
                 log << "\n";
             }
         }
-    } catch (const InputError& e) {
-        fail(2, e.what());
-    } catch (const TaskFailure& e) {
-        fail(1, e.what());
-    } catch (const std::exception& e) {
-        fail(1, std::string("internal error: ") + e.what());
+    } catch (...) {
+        const ErrorOutcome o = outcome_of(std::current_exception());
+        fail(o.exit_code, o.message);
     }
     // Plots first, so that summary.json also says when they failed.
     if (options.plots && task.output.plots && result.exit_code != 2) {

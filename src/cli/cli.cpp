@@ -259,15 +259,10 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     }
     try {
         return action();
-    } catch (const InputError& e) {
-        err << "scarasim: error: " << e.what() << "\n";
-        return 2;
-    } catch (const TaskFailure& e) {
-        err << "scarasim: failed: " << e.what() << "\n";
-        return 1;
-    } catch (const std::exception& e) {
-        err << "scarasim: internal error: " << e.what() << "\n";
-        return 1;
+    } catch (...) {
+        const ErrorOutcome o = outcome_of(std::current_exception());
+        err << "scarasim: " << (o.exit_code == 2 ? "error: " : "failed: ") << o.message << "\n";
+        return o.exit_code;
     }
 }
 

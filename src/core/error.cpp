@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <new>
 
 namespace scarasim {
 
@@ -26,6 +27,24 @@ std::string InputError::format(const std::string& key, const std::string& messag
     }
     if (!key.empty()) out += key + ": ";
     return out + message;
+}
+
+ErrorOutcome outcome_of(const std::exception_ptr& error) {
+    try {
+        std::rethrow_exception(error);
+    } catch (const InputError& e) {
+        return {2, "invalid", e.what()};
+    } catch (const TaskFailure& e) {
+        return {1, "failed", e.what()};
+    } catch (const OutputError& e) {
+        return {1, "failed", e.what()};
+    } catch (const std::bad_alloc&) {
+        return {1, "failed", "out of memory"};
+    } catch (const std::exception& e) {
+        return {1, "failed", std::string("internal error: ") + e.what()};
+    } catch (...) {
+        return {1, "failed", "internal error: unknown exception"};
+    }
 }
 
 std::string format_number(double value) {
