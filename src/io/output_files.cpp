@@ -172,6 +172,13 @@ JsonWriter& JsonWriter::numbers(const std::string& key, const std::vector<double
 CsvTable read_csv(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw InputError("", "cannot open the CSV file", path);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_csv(text.str(), path);
+}
+
+CsvTable parse_csv(const std::string& text, const std::string& path) {
+    std::istringstream in(text);
     CsvTable table;
     std::string line;
     int number = 0;

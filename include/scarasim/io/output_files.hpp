@@ -76,5 +76,7 @@ struct CsvTable {
 
 /// Reads a numeric CSV with a header line; throws InputError naming file and line on bad content.
 CsvTable read_csv(const std::string& path);
+/// The same from text already in memory; `path` names it in messages.
+CsvTable parse_csv(const std::string& text, const std::string& path);
 
 }  // namespace scarasim
