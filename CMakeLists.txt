@@ -56,7 +56,11 @@ add_library(scarasim_lib STATIC
   src/motion/time_optimal.cpp
   src/motion/path.cpp
   src/motion/trajectory.cpp
+  src/motion/motion_spec.cpp
+  src/motion/motion_geometry.cpp
+  src/motion/continuous_scan.cpp
   src/motion/planner.cpp
+  src/motion/plan_check.cpp
   src/sim/cvode_integrator.cpp
   src/sim/small_dense_solver.cpp
   src/sim/small_vector_operations.cpp

@@ -96,7 +96,7 @@ void BM_OdeRhs_ComputedTorqueOnALine(benchmark::State& s) {
     const auto& in = inputs();
     const Task task = parse_task("start: {xy: [0.4, 0.0]}\nmotion: [{type: line, to: [0.2, 0.4], speed: 0.5, accel: 2}]\n",
                                  "bench.yaml", TaskFormat::yaml);
-    const Trajectory plan = plan_motion(task, in.model);
+    const Trajectory plan = plan_motion(in.model, resolve_start(in.model, task.start), task.motion);
     const Controller ct(ControllerKind::computed_torque, in.model, Vec2(400, 400), Vec2(40, 40), &plan, plan.start_q());
     ArmOde ode(in.model, ct, true);
     double ydot[4];
@@ -120,7 +120,7 @@ void BM_SimulateFreeSwing10s(benchmark::State& s) {
     options.atol = task.simulate.atol;
     options.method = task.simulate.method == IntegratorMethod::adams ? CvodeIntegrator::Method::adams
                                                                      : CvodeIntegrator::Method::bdf;
-    const Vec2 start = resolve_start(task, model);
+    const Vec2 start = resolve_start(model, task.start);
     long steps = 0;
     for (auto _ : s) {
         const SimulationResult result = simulate(model, none, start, task.start_qd, options);

@@ -4,8 +4,9 @@
 
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/core/error.hpp"
-#include "scarasim/motion/planner.hpp"
+#include "scarasim/app/run.hpp"
 #include "scarasim/io/task_file.hpp"
+#include "scarasim/motion/planner.hpp"
 
 namespace scarasim {
 namespace {
@@ -23,10 +24,13 @@ struct Planned {
 Planned plan(const std::string& text) {
     Task task = yaml_task(text);
     RobotModel model(task.robot);
-    Trajectory trajectory = plan_motion(task, model);
-    std::vector<PlanRow> rows = sample_plan(trajectory, model, task.simulate.rate);
-    PlanReport report = check_plan(trajectory, rows, model, task.file);
-    return {task, model, trajectory, rows, report};
+    TaskPlan p = plan_task(task, model);
+    return {task, model, *p.trajectory, p.rows, p.report};
+}
+
+// The task's plan_motion, with its errors placed in the file.
+Trajectory plan_motion(const Task& task, const RobotModel& model) {
+    return task.in_file([&] { return plan_motion(model, resolve_start(model, task.start), task.motion); });
 }
 
 const char* kFourSegments = R"(
@@ -44,7 +48,7 @@ simulate: {rate: 500}
 
 TEST(Planner, EverySampleIsConsistentWithKinematics) {
     const Planned p = plan(kFourSegments);
-    ASSERT_TRUE(p.report.feasible()) << p.report.violations.front().message();
+    ASSERT_TRUE(p.report.feasible()) << p.task.describe(p.report.violations.front());
     for (const PlanRow& row : p.rows) {
         const TrajectorySample& s = row.sample;
         ASSERT_TRUE(s.reachable);
@@ -133,8 +137,8 @@ motion: [{type: joint, to: {q: [60, 30]}, profile: trapezoid}]
     // Joint 1 travels 60 deg at <= 100 deg/s, <= 1000 deg/s^2: T = 60/100 + 100/1000 = 0.7 s (by hand).
     // Joint 2 alone would need 60/400 + 400/4000 = 0.25 s.
     EXPECT_NEAR(p.trajectory.duration(), 0.7, 1e-12);
-    EXPECT_NEAR(rad_to_deg(p.report.peak_qd[0]), 100.0, 1e-9);
-    EXPECT_NEAR(rad_to_deg(p.report.peak_qd[1]), 100.0, 1e-9);  // same shape, same travel: both in step
+    EXPECT_NEAR(rad_to_deg(p.report.metrics.peak_qd[0]), 100.0, 1e-9);
+    EXPECT_NEAR(rad_to_deg(p.report.metrics.peak_qd[1]), 100.0, 1e-9);  // same shape, same travel: both in step
     EXPECT_TRUE(p.report.feasible());
     const TrajectorySample half = p.trajectory.sample(0.35);
     EXPECT_NEAR(rad_to_deg(half.q[0]), 30.0, 1e-9);
@@ -153,8 +157,8 @@ motion:
     bool velocity = false, torque = false;
     for (const Violation& v : p.report.violations) {
         EXPECT_EQ(v.segment, 1);
-        EXPECT_EQ(v.line, 6);
-        const std::string m = v.message();
+        EXPECT_EQ(p.task.line_of("motion[" + std::to_string(v.motion) + "]"), 6);
+        const std::string m = p.task.describe(v);
         EXPECT_EQ(m.rfind("t.yaml:6: motion[1] (joint): joint ", 0), 0u) << m;
         if (v.kind == ViolationKind::velocity && v.joint == 0) {
             velocity = true;
@@ -177,7 +181,7 @@ motion: [{type: line, to: [0.60, 0.30], speed: 0.5, accel: 2.0}]
     const Violation& v = p.report.violations.front();
     EXPECT_EQ(v.kind, ViolationKind::unreachable);
     EXPECT_GT(v.point.norm(), 0.55 - 1e-3);
-    EXPECT_NE(v.message().find("outside the workspace (reach 0.55 m"), std::string::npos) << v.message();
+    EXPECT_NE(p.task.describe(v).find("outside the workspace (reach 0.55 m"), std::string::npos) << p.task.describe(v);
 }
 
 TEST(Planner, ElbowChangeIsRefusedWithAHint) {
@@ -191,7 +195,7 @@ motion: [{type: line, to: [-0.35, -0.05], speed: 0.5, accel: 2.0}]
     for (const Violation& v : p.report.violations)
         if (v.kind == ViolationKind::elbow_change) {
             elbow = true;
-            EXPECT_NE(v.message().find("split it with a joint move"), std::string::npos);
+            EXPECT_NE(p.task.describe(v).find("split it with a joint move"), std::string::npos);
         }
     EXPECT_TRUE(elbow);
 }
@@ -243,10 +247,9 @@ motion: [{type: line, to: [0.3, 0.2], speed: 0.5, accel: 2.0, elbow: lefty}]
 }
 
 TEST(Planner, MissingTimingIsAnInputError) {
-    const Task task = yaml_task("motion: [{type: line, to: [0.3, 0.2]}]\n");
-    const RobotModel model(task.robot);
+    // Found where the task is read, before anything is planned.
     try {
-        plan_motion(task, model);
+        yaml_task("motion: [{type: line, to: [0.3, 0.2]}]\n");
         FAIL();
     } catch (const InputError& e) {
         EXPECT_EQ(e.key(), "motion[0]");

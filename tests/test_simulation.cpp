@@ -110,29 +110,28 @@ TEST(Simulation, JointLimitStopsTheRunAtTheCrossing) {
     EXPECT_DOUBLE_EQ(r.rows[1].t, 0.01);
 }
 
-Task line_task(double payload_unknown) {
-    Task task;
-    task.robot = test::preset_parameters();
-    task.robot.payload = payload_unknown;
-    task.start.xy = Vec2(0.40, 0.0);
-    task.start.elbow = Elbow::righty;
+// A line of the tip from (0.40, 0) to (0.20, 0.40), trapezoid in path speed, planned for `model`.
+Trajectory plan_line(const RobotModel& model) {
+    PoseTarget start;
+    start.xy = Vec2(0.40, 0.0);
+    start.elbow = Elbow::righty;
     MotionSpec line;
-    line.type = "line";
-    line.key = "motion[0]";
+    line.type = MotionType::line;
     line.to.xy = Vec2(0.20, 0.40);
     line.speed = 0.5;
     line.accel = 2.0;
-    task.motion.push_back(line);
-    return task;
+    validate_motion(model, start, {line});
+    return plan_motion(model, resolve_start(model, start), {line});
 }
 
 double track_line(double payload_unknown_to_controller) {
-    const Task task = line_task(payload_unknown_to_controller);
-    const RobotModel plant(task.robot);
-    RobotParameters believed = task.robot;
+    RobotParameters plant_parameters = test::preset_parameters();
+    plant_parameters.payload = payload_unknown_to_controller;
+    const RobotModel plant(plant_parameters);
+    RobotParameters believed = plant_parameters;
     believed.payload = 0.0;
     const RobotModel controller_model(believed);
-    const Trajectory plan = plan_motion(task, plant);
+    const Trajectory plan = plan_line(plant);
     const Controller ct(ControllerKind::computed_torque, controller_model, Vec2(400, 400), Vec2(40, 40), &plan,
                         plan.start_q());
     SimulationOptions o;
@@ -159,8 +158,7 @@ TEST(Simulation, TorqueSaturationIsApplied) {
     RobotParameters p = test::preset_parameters();
     p.max_torque = Vec2(1.0, 0.5);
     const RobotModel model(p);
-    const Task task = line_task(0.0);
-    const Trajectory plan = plan_motion(task, model);
+    const Trajectory plan = plan_line(model);
     const Controller ct(ControllerKind::computed_torque, model, Vec2(400, 400), Vec2(40, 40), &plan, plan.start_q());
     SimulationOptions o;
     o.duration = plan.duration();

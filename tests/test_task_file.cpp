@@ -19,10 +19,10 @@ TEST(TaskFile, DemoYamlReadsAsWritten) {
     ASSERT_TRUE(t.start.xy.has_value());
     EXPECT_EQ(t.start.elbow, Elbow::righty);
     ASSERT_EQ(t.motion.size(), 3u);
-    EXPECT_EQ(t.motion[0].type, "joint");
+    EXPECT_EQ(t.motion[0].type, MotionType::joint);
     EXPECT_EQ(t.motion[0].profile, ProfileKind::quintic);
     EXPECT_EQ(*t.motion[0].to.xy, Vec2(0.40, 0.30));
-    EXPECT_EQ(t.motion[1].type, "line");
+    EXPECT_EQ(t.motion[1].type, MotionType::line);
     EXPECT_EQ(*t.motion[1].speed, 0.5);
     EXPECT_EQ(t.simulate.controller, ControllerKind::computed_torque);
     EXPECT_EQ(t.simulate.kp, Vec2(400, 400));

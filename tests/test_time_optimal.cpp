@@ -43,7 +43,7 @@ struct Planned {
 Planned plan(const std::string& motion) {
     Task task = task_with(motion);
     RobotModel model(task.robot);
-    Trajectory t = plan_motion(task, model);
+    Trajectory t = task.in_file([&] { return plan_motion(model, resolve_start(model, task.start), task.motion); });
     return {task, model, t};
 }
 
@@ -61,8 +61,8 @@ TEST_P(TimeOptimalOnPaths, LimitsHoldOnEverySampleAndOneIsAlwaysActive) {
         SCOPED_TRACE(motion);
         const Planned p = plan(motion);
         const auto rows = sample_plan(p.trajectory, p.model, 5000.0);
-        const PlanReport report = check_plan(p.trajectory, rows, p.model);
-        EXPECT_TRUE(report.feasible()) << (report.feasible() ? "" : report.violations.front().message());
+        const PlanReport report = check_plan(p.trajectory, p.model);
+        EXPECT_TRUE(report.feasible()) << (report.feasible() ? "" : p.task.describe(report.violations.front()));
         size_t active = 0;
         for (const PlanRow& row : rows) {
             const double r = limit_ratio(p.model, row.sample.q, row.sample.qd, row.sample.qdd);
@@ -181,7 +181,7 @@ motion: [{type: joint, to: {q: [30, 0]}, profile: time_optimal}]
 )", "weak.yaml", TaskFormat::yaml);
     const RobotModel model(task.robot);
     try {
-        plan_motion(task, model);
+        task.in_file([&] { return plan_motion(model, resolve_start(model, task.start), task.motion); });
         FAIL();
     } catch (const TaskFailure& e) {
         EXPECT_NE(std::string(e.what()).find("weak.yaml:3: motion[0]"), std::string::npos) << e.what();
@@ -189,7 +189,8 @@ motion: [{type: joint, to: {q: [30, 0]}, profile: time_optimal}]
     // A time-optimal profile without any limit is an input error.
     const Task unlimited = parse_task("robot: {max_velocity: [1, 1]}\nmotion: [{type: joint, to: {q: [10, 80]}, profile: time_optimal}]\n",
                                       "u.yaml", TaskFormat::yaml);
-    EXPECT_NO_THROW(plan_motion(unlimited, RobotModel(unlimited.robot)));
+    const RobotModel unlimited_model(unlimited.robot);
+    EXPECT_NO_THROW(plan_motion(unlimited_model, resolve_start(unlimited_model, unlimited.start), unlimited.motion));
 }
 
 }  // namespace

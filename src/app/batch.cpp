@@ -93,9 +93,9 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
                     o.exit_code = r.exit_code;
                     o.error = r.error;
                     if (r.plan) {
-                        o.duration = r.plan->duration;
-                        o.peak_tau1 = r.plan->peak_tau[0];
-                        o.peak_tau2 = r.plan->peak_tau[1];
+                        o.duration = r.plan->metrics.duration;
+                        o.peak_tau1 = r.plan->metrics.peak_tau[0];
+                        o.peak_tau2 = r.plan->metrics.peak_tau[1];
                     }
                     if (r.simulation) o.max_e_xy = r.simulation->max_e_xy;
                 } catch (...) {

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "scarasim/model/dynamics.hpp"
+#include "scarasim/motion/motion_geometry.hpp"
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/io/plots.hpp"
@@ -78,25 +79,44 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
     j.value("units", "SI; angles in rad");
     write_robot(j, task.robot);
     if (result.plan) {
+        // The figures of a plan are true only of a feasible one: an infeasible plan's are null.
         const PlanReport& p = *result.plan;
-        j.begin_object("plan")
-            .value("duration", p.duration)
-            .value("segments", static_cast<long>(task.motion.size()))
-            .value("path_length", p.path_length)
-            .numbers("peak_qd", vec(p.peak_qd))
-            .numbers("peak_qdd", vec(p.peak_qdd))
-            .numbers("peak_tau", vec(p.peak_tau))
-            .numbers("rms_tau", vec(p.rms_tau))
-            .numbers("peak_power", vec(p.peak_power))
-            .numbers("energy", vec(p.energy))
-            .value("min_abs_det_j", p.min_abs_det_j)
-            .value("feasible", p.feasible())
-            .begin_array("violations");
+        const PlanMetrics& m = p.metrics;
+        const bool f = p.feasible();
+        auto figure = [&](const char* key, double v) {
+            if (f) j.value(key, v);
+            else j.null(key);
+        };
+        auto figures = [&](const char* key, const Vec2& v) {
+            if (f) j.numbers(key, vec(v));
+            else j.null(key);
+        };
+        j.begin_object("plan");
+        figure("duration", m.duration);
+        j.value("segments", static_cast<long>(task.motion.size()));
+        figure("path_length", m.path_length);
+        figures("peak_qd", m.peak_qd);
+        figures("peak_qdd", m.peak_qdd);
+        figures("peak_tau", m.peak_tau);
+        figures("rms_tau", m.rms_tau);
+        figures("peak_power", m.peak_power);
+        figures("energy", m.energy);
+        figure("min_abs_det_j", m.min_abs_det_j);
+        j.value("feasible", f).begin_array("violations");
         for (const Violation& v : p.violations) {
-            j.begin_object().value("kind", to_string(v.kind)).value("segment", v.segment).value("line", v.line);
+            j.begin_object()
+                .value("kind", to_string(v.kind))
+                .value("segment", v.motion)
+                .value("line", task.line_of(motion_key(static_cast<size_t>(v.motion))));
             if (v.joint >= 0) j.value("joint", v.joint + 1);
-            j.value("time", v.time).value("value", v.value).value("limit", v.limit).numbers("point", vec(v.point))
-                .value("samples", v.samples).value("message", v.message()).end_object();
+            j.value("time", v.time)
+                .value("time_end", v.time_end)
+                .value("time_worst", v.worst_time)
+                .value("value", v.value)
+                .value("limit", v.limit)
+                .numbers("point", vec(v.point))
+                .value("message", task.describe(v))
+                .end_object();
         }
         j.end_array().end_object();
     }
@@ -139,7 +159,13 @@ std::string fmt(double v, int digits = 4) {
     return out.str();
 }
 
-void print_plan_report(std::ostream& log, const PlanReport& p) {
+void print_plan_report(std::ostream& log, const Task& task, const PlanReport& report) {
+    if (!report.feasible()) {
+        for (const Violation& v : report.violations) log << "plan: " << task.describe(v) << "\n";
+        log << "plan: infeasible: no figures (they would describe a motion the robot cannot make)\n";
+        return;
+    }
+    const PlanMetrics& p = report.metrics;
     log << "plan: " << fmt(p.duration) << " s, tip path " << fmt(p.path_length) << " m, peak |qd| "
         << fmt(rad_to_deg(p.peak_qd[0])) << ", " << fmt(rad_to_deg(p.peak_qd[1])) << " deg/s, peak |tau| "
         << fmt(p.peak_tau[0]) << ", " << fmt(p.peak_tau[1]) << " N m, min |det J| " << fmt(p.min_abs_det_j) << " m^2\n";
@@ -148,38 +174,30 @@ void print_plan_report(std::ostream& log, const PlanReport& p) {
         << " N m, peak speed " << fmt(rad_to_deg(p.peak_qd[0])) << " / " << fmt(rad_to_deg(p.peak_qd[1]))
         << " deg/s, peak power " << fmt(p.peak_power[0]) << " / " << fmt(p.peak_power[1]) << " W, energy "
         << fmt(p.energy[0]) << " / " << fmt(p.energy[1]) << " J per cycle\n";
-    if (p.feasible()) log << "plan: feasible\n";
-    for (const Violation& v : p.violations) log << "plan: " << v.message() << "\n";
+    log << "plan: feasible\n";
 }
 
-struct Planned {
-    std::optional<Trajectory> trajectory;
-    std::vector<PlanRow> rows;
-    PlanReport report;
-    Vec2 start_q;
-};
-
-Planned plan_task(const Task& task, const RobotModel& model) {
-    Planned p;
-    p.start_q = resolve_start(task, model);
-    if (task.motion.empty()) return p;
-    p.trajectory = plan_motion(task, model);
-    const double rows = p.trajectory->duration() * task.simulate.rate;
-    if (rows > kMaxOutputRows)
-        throw task.error("simulate.rate", "the plan lasts " + format_number(p.trajectory->duration()) + " s: at this rate " +
-                                              format_number(rows) + " rows, more than " + format_number(kMaxOutputRows));
-    p.rows = sample_plan(*p.trajectory, model, task.simulate.rate);
-    p.report = check_plan(*p.trajectory, p.rows, model, task.file);
-    return p;
-}
-
-std::string infeasible_message(const PlanReport& report) {
-    std::string message = "plan infeasible: " + report.violations.front().message();
+std::string infeasible_message(const Task& task, const PlanReport& report) {
+    std::string message = "plan infeasible: " + task.describe(report.violations.front());
     if (report.violations.size() > 1) message += " (and " + std::to_string(report.violations.size() - 1) + " more)";
     return message;
 }
 
 }  // namespace
+
+TaskPlan plan_task(const Task& task, const RobotModel& model) {
+    TaskPlan p;
+    p.start_q = task.in_file([&] { return resolve_start(model, task.start); });
+    if (task.motion.empty()) return p;
+    p.trajectory = task.in_file([&] { return plan_motion(model, p.start_q, task.motion); });
+    const double rows = p.trajectory->duration() * task.simulate.rate;
+    if (rows > kMaxOutputRows)
+        throw task.error("simulate.rate", "the plan lasts " + format_number(p.trajectory->duration()) + " s: at this rate " +
+                                              format_number(rows) + " rows, more than " + format_number(kMaxOutputRows));
+    p.rows = sample_plan(*p.trajectory, model, task.simulate.rate);
+    p.report = check_plan(*p.trajectory, model);
+    return p;
+}
 
 std::string output_dir_of(const Task& task, const std::string& override_dir) {
     if (!override_dir.empty()) return override_dir;
@@ -190,14 +208,14 @@ std::string output_dir_of(const Task& task, const std::string& override_dir) {
 RunResult check_task(const Task& task, std::ostream& log) {
     RunResult result;
     const RobotModel model(task.robot);
-    const Planned planned = plan_task(task, model);
+    const TaskPlan planned = plan_task(task, model);
     if (planned.trajectory) {
         result.plan = planned.report;
-        print_plan_report(log, planned.report);
+        print_plan_report(log, task, planned.report);
         if (!planned.report.feasible()) {
             result.exit_code = 1;
             result.status = "failed";
-            result.error = infeasible_message(planned.report);
+            result.error = infeasible_message(task, planned.report);
         }
     } else {
         log << "plan: no motion; start pose (" << fmt(rad_to_deg(planned.start_q[0])) << ", "
@@ -226,7 +244,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
         result.status = "failed";
         result.error = message;
     };
-    Planned planned;
+    TaskPlan planned;
     try {
         planned = plan_task(task, model);
         plot.start_q = planned.start_q;
@@ -236,10 +254,10 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
             plot.plan_rows = &planned.rows;
             plot.report = &*result.plan;
             write_plan_csv((dir / "plan.csv").string(), planned.rows);
-            if (!options.quiet) print_plan_report(log, planned.report);
+            if (!options.quiet) print_plan_report(log, task, planned.report);
         }
         if (result.plan && !result.plan->feasible()) {
-            fail(1, infeasible_message(*result.plan));
+            fail(1, infeasible_message(task, *result.plan));
         } else {
             const RobotModel controller_model(task.simulate.controller_robot.value_or(task.robot));
             const Vec2 q0 = task.simulate.initial_q.value_or(planned.start_q);

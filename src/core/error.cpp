@@ -6,19 +6,18 @@
 
 namespace scarasim {
 
-InputError::InputError(std::string key, std::string message, std::string file, int line)
-    : std::runtime_error(format(key, message, file, line)),
+LocatedError::LocatedError(std::string key, std::string message, std::string file, int line)
+    : std::runtime_error(located_message(file, line, key, message)),
       key_(std::move(key)),
       message_(std::move(message)),
       file_(std::move(file)),
       line_(line) {}
 
 InputError InputError::located(const std::string& file, int line) const {
-    return InputError(key_, message_, file_.empty() ? file : file_, line_ > 0 ? line_ : line);
+    return InputError(key(), message(), this->file().empty() ? file : this->file(), this->line() > 0 ? this->line() : line);
 }
 
-std::string InputError::format(const std::string& key, const std::string& message,
-                               const std::string& file, int line) {
+std::string located_message(const std::string& file, int line, const std::string& key, const std::string& message) {
     std::string out;
     if (!file.empty()) {
         out += file;

@@ -1,21 +1,10 @@
 #include "scarasim/io/task.hpp"
 
-#include "scarasim/io/config_tree.hpp"
 #include "scarasim/core/error.hpp"
+#include "scarasim/io/config_tree.hpp"
+#include "scarasim/motion/motion_geometry.hpp"
 
 namespace scarasim {
-
-const char* to_string(ProfileKind kind) {
-    switch (kind) {
-        case ProfileKind::automatic: return "automatic";
-        case ProfileKind::cubic: return "cubic";
-        case ProfileKind::quintic: return "quintic";
-        case ProfileKind::trapezoid: return "trapezoid";
-        case ProfileKind::scurve: return "scurve";
-        case ProfileKind::time_optimal: return "time_optimal";
-    }
-    return "?";
-}
 
 int Task::line_of(const std::string& key) const {
     std::string k = key;
@@ -35,6 +24,25 @@ InputError Task::error(const std::string& key, const std::string& message) const
 
 std::string Task::display_key(const std::string& key) const {
     return format == TaskFormat::ini ? ini_key_of(key) : key;
+}
+
+InputError Task::locate(const InputError& e) const {
+    if (!e.file().empty()) return e;
+    return InputError(display_key(e.key()), e.message(), file, line_of(e.key()));
+}
+
+TaskFailure Task::locate(const TaskFailure& e) const {
+    if (!e.file().empty()) return e;
+    return TaskFailure(display_key(e.key()), e.message(), file, line_of(e.key()));
+}
+
+std::string Task::motion_label(int index) const {
+    const size_t i = static_cast<size_t>(index);
+    return display_key(motion_key(i)) + (i < motion.size() ? std::string(" (") + to_string(motion[i].type) + ")" : "");
+}
+
+std::string Task::describe(const Violation& v) const {
+    return located_message(file, line_of(motion_key(static_cast<size_t>(v.motion))), motion_label(v.motion), v.describe());
 }
 
 }  // namespace scarasim

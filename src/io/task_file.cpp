@@ -9,12 +9,44 @@
 
 #include "scarasim/core/error.hpp"
 #include "scarasim/model/presets.hpp"
+#include "scarasim/motion/motion_geometry.hpp"
 
 namespace scarasim {
 
 namespace {
 
 using Kind = ConfigNode::Kind;
+
+// Larger numbers are no plausible length, angle, mass or limit, and their squares would overflow.
+constexpr double kLargestNumber = 1.0e12;
+
+inline constexpr NameTable<bool, 2> kDirectionNames{{{false, "ccw"}, {true, "cw"}}};
+inline constexpr NameTable<ControllerKind, 4> kControllerNames{{{ControllerKind::none, "none"},
+                                                               {ControllerKind::feedforward, "feedforward"},
+                                                               {ControllerKind::pd, "pd"},
+                                                               {ControllerKind::computed_torque, "computed_torque"}}};
+inline constexpr NameTable<IntegratorMethod, 2> kMethodNames{{{IntegratorMethod::bdf, "bdf"}, {IntegratorMethod::adams, "adams"}}};
+
+// The keys of a motion entry besides its type.
+std::vector<std::string> motion_keys(MotionType type) {
+    const std::vector<std::string> path = {"duration", "profile", "speed", "accel", "jerk", "grid", "elbow"};
+    auto with = [&](std::initializer_list<const char*> more) {
+        std::vector<std::string> keys = path;
+        keys.insert(keys.end(), more.begin(), more.end());
+        return keys;
+    };
+    switch (type) {
+        case MotionType::dwell: return {"duration"};
+        case MotionType::joint: return {"to", "duration", "profile", "jerk", "grid"};
+        case MotionType::line: return with({"to"});
+        case MotionType::arc: return with({"to", "center", "direction"});
+        case MotionType::circle: return with({"center", "radius", "direction"});
+        case MotionType::rectangle: return with({"center", "size", "rotation", "corner_radius", "direction"});
+        case MotionType::polyline: return with({"points", "corner_radius"});
+        case MotionType::bezier: return with({"points"});
+    }
+    return {};
+}
 
 const char* kind_name(Kind k) { return k == Kind::map ? "a map" : k == Kind::list ? "a list" : "a value"; }
 
@@ -52,14 +84,12 @@ public:
         return n.value;
     }
 
-    std::string choice(const ConfigNode& n, const std::string& key, const std::vector<std::string>& options) {
+    template <typename Enum, size_t N>
+    Enum choice(const ConfigNode& n, const std::string& key, const NameTable<Enum, N>& names) {
         const std::string value = text(n, key);
-        if (std::find(options.begin(), options.end(), value) == options.end()) {
-            std::string list;
-            for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
-            fail(n, key, "'" + value + "' is not one of: " + list);
-        }
-        return value;
+        const std::optional<Enum> found = value_named(names, value);
+        if (!found) fail(n, key, "'" + value + "' is not one of: " + names_of(names, ", "));
+        return *found;
     }
 
     double number(const ConfigNode& n, const std::string& key, const std::string& unit) {
@@ -73,6 +103,9 @@ public:
         if (ec != std::errc() || end != s.data() + s.size() || s.empty())
             fail(n, key, what + ", got " + shown(n));
         if (!std::isfinite(value)) fail(n, key, "'" + s + "' is not a finite number; " + what);
+        if (std::abs(value) > kLargestNumber)
+            fail(n, key, "'" + s + "' is out of range: numbers in a task file are at most " + format_number(kLargestNumber) +
+                             " in magnitude");
         return value;
     }
 
@@ -132,9 +165,7 @@ public:
         fail(n, key, "'" + v + "' is not a boolean; expected true or false");
     }
 
-    Elbow elbow(const ConfigNode& n, const std::string& key) {
-        return choice(n, key, {"righty", "lefty"}) == "righty" ? Elbow::righty : Elbow::lefty;
-    }
+    Elbow elbow(const ConfigNode& n, const std::string& key) { return choice(n, key, kElbowNames); }
 
     RobotParameters robot(const ConfigNode& n, const std::string& key, RobotParameters base, bool allow_preset);
     void start(const ConfigNode& n);
@@ -234,32 +265,19 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
     visit(n, key);
     if (n.kind != Kind::map) fail(n, key, "expected a map with a type, got " + shown(n));
     const ConfigNode* type = n.find("type");
-    if (!type) fail(n, key + ".type", "missing; expected joint, line, arc, circle, rectangle, polyline, bezier or dwell");
+    if (!type) fail(n, key + ".type", "missing; expected " + names_of(kMotionTypeNames));
     MotionSpec m;
-    m.key = key;
-    m.type = choice(*type, key + ".type", {"joint", "line", "arc", "circle", "rectangle", "polyline", "bezier", "dwell"});
-    const std::vector<std::string> timing = {"duration", "profile", "speed", "accel", "jerk", "grid"};
-    std::vector<std::string> allowed = {"type"};
-    auto allow = [&](std::initializer_list<const char*> more) { allowed.insert(allowed.end(), more.begin(), more.end()); };
-    if (m.type == "dwell") allow({"duration"});
-    else if (m.type == "joint") allow({"to", "duration", "profile", "jerk", "grid"});
-    else {
-        allowed.insert(allowed.end(), timing.begin(), timing.end());
-        allow({"elbow"});
-        if (m.type == "line") allow({"to"});
-        if (m.type == "arc") allow({"to", "center", "direction"});
-        if (m.type == "circle") allow({"center", "radius", "direction"});
-        if (m.type == "rectangle") allow({"center", "size", "rotation", "corner_radius", "direction"});
-        if (m.type == "polyline") allow({"points", "corner_radius"});
-        if (m.type == "bezier") allow({"points"});
-    }
+    m.type = choice(*type, key + ".type", kMotionTypeNames);
+    std::vector<std::string> allowed = motion_keys(m.type);
+    allowed.insert(allowed.begin(), "type");
     keys(n, key, allowed);
     auto require = [&](const char* k) -> const ConfigNode& {
         const ConfigNode* v = n.find(k);
-        if (!v) fail(n, key + "." + k, std::string("missing; a ") + m.type + " move needs it");
+        if (!v) fail(n, key + "." + k, std::string("missing; a ") + to_string(m.type) + " move needs it");
         return *v;
     };
-    if (m.type == "joint") {
+    const bool joint = m.type == MotionType::joint;
+    if (joint) {
         const ConfigNode& to = require("to");
         keys(to, key + ".to", {"q", "xy", "elbow"});
         if (!!to.find("q") == !!to.find("xy")) fail(to, key + ".to", "give either q (joint angles, deg) or xy (tip point, m)");
@@ -270,25 +288,19 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
             m.to.elbow = elbow(*v, key + ".to.elbow");
         }
     }
-    if (m.type == "line" || m.type == "arc") m.to.xy = vec2(require("to"), key + ".to", "m");
+    if (m.type == MotionType::line || m.type == MotionType::arc) m.to.xy = vec2(require("to"), key + ".to", "m");
     if (auto* v = n.find("elbow")) m.to.elbow = elbow(*v, key + ".elbow");
-    if (m.type == "arc" || m.type == "circle") m.center = vec2(require("center"), key + ".center", "m");
-    if (m.type == "rectangle") {
+    if (m.type == MotionType::arc || m.type == MotionType::circle) m.center = vec2(require("center"), key + ".center", "m");
+    if (m.type == MotionType::rectangle) {
         if (auto* v = n.find("center")) m.center = vec2(*v, key + ".center", "m");
         m.size = positive2(require("size"), key + ".size", "m");
         if (auto* v = n.find("rotation")) m.rotation = deg_to_rad(number(*v, key + ".rotation", "deg"));
     }
-    if (auto* v = n.find("direction")) m.clockwise = choice(*v, key + ".direction", {"ccw", "cw"}) == "cw";
+    if (auto* v = n.find("direction")) m.clockwise = choice(*v, key + ".direction", kDirectionNames);
     if (auto* v = n.find("radius")) m.radius = positive(*v, key + ".radius", "m");
     if (auto* v = n.find("corner_radius")) m.corner_radius = non_negative(*v, key + ".corner_radius", "m");
-    if (m.type == "polyline" || m.type == "bezier") {
-        m.points = points(require("points"), key + ".points");
-        if (m.type == "bezier" && m.points.size() != 2 && m.points.size() != 3)
-            fail(*n.find("points"), key + ".points",
-                 "a Bezier path takes 2 (quadratic) or 3 (cubic) points after the start, got " + std::to_string(m.points.size()));
-    }
-    const bool joint = m.type == "joint";
-    if (m.type == "dwell") m.duration = non_negative(require("duration"), key + ".duration", "s");
+    if (m.type == MotionType::polyline || m.type == MotionType::bezier) m.points = points(require("points"), key + ".points");
+    if (m.type == MotionType::dwell) m.duration = non_negative(require("duration"), key + ".duration", "s");
     else if (auto* v = n.find("duration")) m.duration = positive(*v, key + ".duration", "s");
     if (auto* v = n.find("speed")) m.speed = positive(*v, key + ".speed", "m/s");
     if (auto* v = n.find("accel")) m.accel = positive(*v, key + ".accel", "m/s^2");
@@ -296,12 +308,7 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
         const double j = positive(*v, key + ".jerk", joint ? "deg/s^3" : "m/s^3");
         m.jerk = joint ? deg_to_rad(j) : j;
     }
-    if (auto* v = n.find("profile")) {
-        const std::string p = choice(*v, key + ".profile", {"cubic", "quintic", "trapezoid", "scurve", "time_optimal"});
-        m.profile = p == "cubic" ? ProfileKind::cubic : p == "quintic" ? ProfileKind::quintic
-                  : p == "trapezoid" ? ProfileKind::trapezoid : p == "scurve" ? ProfileKind::scurve
-                  : ProfileKind::time_optimal;
-    }
+    if (auto* v = n.find("profile")) m.profile = choice(*v, key + ".profile", kProfileNames);
     if (auto* v = n.find("grid")) {
         const double g = number(*v, key + ".grid", "intervals");
         if (g != std::floor(g) || g < 10 || g > 1000000)
@@ -314,11 +321,7 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
 void Reader::simulate(const ConfigNode& n) {
     keys(n, "simulate", {"controller", "gains", "duration", "rate", "rtol", "atol", "method", "initial", "controller_model"});
     SimulateSpec& s = task_.simulate;
-    if (auto* v = n.find("controller")) {
-        const std::string c = choice(*v, "simulate.controller", {"none", "feedforward", "pd", "computed_torque"});
-        s.controller = c == "none" ? ControllerKind::none : c == "feedforward" ? ControllerKind::feedforward
-                     : c == "pd" ? ControllerKind::pd : ControllerKind::computed_torque;
-    }
+    if (auto* v = n.find("controller")) s.controller = choice(*v, "simulate.controller", kControllerNames);
     if (auto* g = n.find("gains")) {
         keys(*g, "simulate.gains", {"kp", "kd"});
         auto gains = [&](const ConfigNode& v, const std::string& k) {
@@ -339,8 +342,7 @@ void Reader::simulate(const ConfigNode& n) {
         if (s.rtol >= 1.0 || s.rtol < 1e-15) fail(*v, "simulate.rtol", format_number(s.rtol) + " is outside [1e-15, 1)");
     }
     if (auto* v = n.find("atol")) s.atol = positive(*v, "simulate.atol", "");
-    if (auto* v = n.find("method"))
-        s.method = choice(*v, "simulate.method", {"bdf", "adams"}) == "bdf" ? IntegratorMethod::bdf : IntegratorMethod::adams;
+    if (auto* v = n.find("method")) s.method = choice(*v, "simulate.method", kMethodNames);
     if (auto* i = n.find("initial")) {
         keys(*i, "simulate.initial", {"q", "qd"});
         if (auto* v = i->find("q")) s.initial_q = deg_to_rad(vec2(*v, "simulate.initial.q", "deg"));
@@ -397,7 +399,7 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
         r.visit(*v, "motion");
         if (v->kind != ConfigNode::Kind::list) r.fail(*v, "motion", "expected a list of motion segments, got " + shown(*v));
         for (size_t i = 0; i < v->items.size(); ++i)
-            task.motion.push_back(r.motion(v->items[i], "motion[" + std::to_string(i) + "]"));
+            task.motion.push_back(r.motion(v->items[i], motion_key(i)));
     }
     if (auto* v = root.find("simulate")) r.simulate(*v);
     if (task.simulate.controller_robot) {
@@ -410,6 +412,8 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
         }
     }
     if (auto* v = root.find("output")) r.output(*v);
+    // What a motion entry needs, and the geometry of the paths along the tip's chain of positions.
+    task.in_file([&] { validate_motion(RobotModel(task.robot), task.start, task.motion); });
     if (task.motion.empty() && !task.simulate.duration)
         throw InputError("simulate.duration", "missing; a task without motion needs a simulation duration [s]", file,
                          task.line_of("simulate"));

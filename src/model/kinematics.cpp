@@ -33,8 +33,6 @@ Mat4 forward_kinematics_dh(const RobotModel& model, const Vec2& q) {
     return dh_transform(model.l1(), 0.0, 0.0, q[0]) * dh_transform(model.l2(), 0.0, 0.0, q[1]);
 }
 
-const char* to_string(Elbow elbow) { return elbow == Elbow::righty ? "righty" : "lefty"; }
-
 const char* to_string(IkStatus status) {
     switch (status) {
         case IkStatus::ok: return "ok";

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "scarasim/model/dynamics.hpp"
+#include "scarasim/motion/continuous_scan.hpp"
 #include "scarasim/core/error.hpp"
 
 namespace scarasim {
@@ -149,6 +150,25 @@ struct LimitUse {
     int joint = -1;
 };
 
+// The largest |value| / limit over the scanned motion, for torque, velocity and acceleration: each
+// ratio is scanned on its own (a maximum of several would have kinks the scan cannot bracket).
+double largest_limit_ratio(const RobotModel& model, const ContinuousScan& scan) {
+    const RobotParameters& p = model.parameters();
+    double worst = 0.0;
+    auto consider = [&](const std::optional<Vec2>& limit, Vec2 MotionState::*value) {
+        if (!limit) return;
+        for (int j = 0; j < 2; ++j) {
+            const double l = (*limit)[j];
+            const Extremum e = scan.maximum([&](const MotionState& m) { return std::abs((m.*value)[j]) / l; });
+            if (e.found()) worst = std::max(worst, e.value);
+        }
+    };
+    consider(p.max_torque, &MotionState::tau);
+    consider(p.max_velocity, &MotionState::qd);
+    consider(p.max_acceleration, &MotionState::qdd);
+    return worst;
+}
+
 LimitUse most_used_limit(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
     const RobotParameters& p = model.parameters();
     LimitUse use;
@@ -190,17 +210,22 @@ TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath&
     double scale = 1.0;
     for (int pass = 0; pass < 8; ++pass) {
         solve(model, path, options, scale, hint);
-        // The limits hold at the grid points; check them between (at the middle of each interval in
-        // time) and tighten them when the profile overshoots there.
-        double worst = 0.0;
-        for (size_t i = 0; i + 1 < s_.size(); ++i) {
-            for (double frac : {0.25, 0.5, 0.75}) {
-                const ScalarState st = at(t_[i] + frac * (t_[i + 1] - t_[i]));
+        // The limits hold at the grid points; check them in between, over continuous time, and tighten
+        // them when the profile overshoots there.
+        const ContinuousScan scan(
+            [&](double t) {
+                const ScalarState st = at(t);
                 const JointPathPoint jp = path(st.s);
-                const Vec2 qd = jp.dq * st.sd, qdd = jp.dq * st.sdd + jp.ddq * st.sd * st.sd;
-                worst = std::max(worst, most_used_limit(model, jp.q, qd, qdd).ratio);
-            }
-        }
+                MotionState m;
+                m.t = t;
+                m.q = jp.q;
+                m.qd = jp.dq * st.sd;
+                m.qdd = jp.dq * st.sdd + jp.ddq * (st.sd * st.sd);
+                m.tau = inverse_dynamics(model, m.q, m.qd, m.qdd);
+                return m;
+            },
+            t_, ScanOptions{2, ScanOptions{}.max_joint_step, ScanOptions{}.max_points});
+        const double worst = largest_limit_ratio(model, scan);
         const bool hint_settled = !viscous || pass >= 2;
         if (worst <= 1.0 + 1e-7 && hint_settled) break;
         if (worst > 1.0 + 1e-7) scale *= std::max(0.5, 1.0 - 1.5 * (worst - 1.0) - 1e-9);
@@ -274,7 +299,13 @@ void TimeOptimalProfile::solve(const RobotModel& model, const JointPath& path, c
         x_[i + 1] = std::max(x_[i + 1], 0.0);
         u_[i] = (x_[i + 1] - x_[i]) / (2.0 * delta);  // consistent with the clamped x
         const double v_sum = std::sqrt(x_[i]) + std::sqrt(x_[i + 1]);
-        t_[i + 1] = t_[i] + (v_sum > 0.0 ? 2.0 * delta / v_sum : 0.0);
+        // The path speed is 0 at both ends of an interval only where the limits allow no motion at all
+        // (e.g. a velocity limit so small that its square underflows): the arm would never get there.
+        if (!(v_sum > 0.0) || !std::isfinite(2.0 * delta / v_sum))
+            throw TaskFailure("time-optimal profile: the limits allow no motion along the path at s = " +
+                              format_number(s_[i]) + " (the largest path speed there is 0); check robot.max_velocity, "
+                              "max_acceleration and max_torque");
+        t_[i + 1] = t_[i] + 2.0 * delta / v_sum;
     }
     u_[n - 1] = u_[n - 2];
 

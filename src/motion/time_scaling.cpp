@@ -85,6 +85,14 @@ ScalarState TrapezoidProfile::at(double t) const {
     return {distance_ - 0.5 * a_ * tau * tau, a_ * tau, -a_};
 }
 
+std::vector<double> TrapezoidProfile::breakpoints() const {
+    std::vector<double> out{0.0};
+    for (double t : {ta_, ta_ + tc_, duration()})
+        if (t > out.back()) out.push_back(t);
+    if (out.size() == 1) out.push_back(0.0);
+    return out;
+}
+
 SCurveProfile::SCurveProfile(double distance, double vmax, double amax, double jmax)
     : distance_(distance), v_(0.0), a_(0.0), j_(jmax), tj_(0.0), ta_(0.0), tv_(0.0), duration_(0.0) {
     require(std::isfinite(distance) && distance >= 0.0, "s-curve: distance must be finite and >= 0");
@@ -133,6 +141,19 @@ ScalarState SCurveProfile::at(double t) const {
     return {distance_ - mirrored.s, mirrored.sd, -mirrored.sdd};
 }
 
+std::vector<double> SCurveProfile::breakpoints() const {
+    // Jerk phases of the first half, the cruise, and the mirrored phases of the second half.
+    const double half[] = {tj_, ta_ - tj_, ta_};
+    std::vector<double> out{0.0};
+    auto add = [&](double t) {
+        if (t > out.back() && t < duration_) out.push_back(t);
+    };
+    for (double t : half) add(t);
+    for (int i = 2; i >= 0; --i) add(duration_ - half[i]);
+    out.push_back(duration_);
+    return out;
+}
+
 double TimeScaling::duration() const {
     return std::visit([](const auto& p) { return p.duration(); }, profile_);
 }
@@ -143,6 +164,33 @@ double TimeScaling::distance() const {
 
 ScalarState TimeScaling::at(double t) const {
     return std::visit([t](const auto& p) { return p.at(t); }, profile_);
+}
+
+std::vector<double> TimeScaling::breakpoints() const {
+    return std::visit([](const auto& p) { return p.breakpoints(); }, profile_);
+}
+
+double TimeScaling::time_at(double s) const {
+    const double total = duration();
+    if (!(s > 0.0) || total == 0.0) return 0.0;
+    if (s >= distance()) {
+        // The first time the end is reached (a profile may arrive before its last instant only by rounding).
+        double lo = 0.0, hi = total;
+        if (at(hi).s < distance()) return total;
+        for (int i = 0; i < 200 && hi - lo > 0.0; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            if (mid <= lo || mid >= hi) break;
+            (at(mid).s >= distance() ? hi : lo) = mid;
+        }
+        return hi;
+    }
+    double lo = 0.0, hi = total;  // s(lo) < s <= s(hi)
+    for (int i = 0; i < 200; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        if (mid <= lo || mid >= hi) break;
+        (at(mid).s >= s ? hi : lo) = mid;
+    }
+    return hi;
 }
 
 }  // namespace scarasim

@@ -9,6 +9,7 @@ CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& p
     c.tip = path.at(s);
     const IkSolution ik = inverse_kinematics(model, c.tip.p, elbow);
     c.reachable = ik.ok();
+    c.solvable = ik.status == IkStatus::ok || ik.status == IkStatus::outside_joint_limit;
     c.joint.q = ik.q;
     const JointRates dq = joint_velocity(model, c.joint.q, c.tip.dp);
     const JointRates ddq = joint_acceleration(model, c.joint.q, dq.value, c.tip.ddp);
@@ -26,8 +27,20 @@ double Segment::duration() const {
     return std::visit([](const auto& m) { return m.scaling.duration(); }, motion);
 }
 
-std::string Segment::label() const {
-    return (key.empty() ? "motion[" + std::to_string(index) + "]" : key) + " (" + type + ")";
+const TimeScaling& Segment::scaling() const {
+    return std::visit([](const auto& m) -> const TimeScaling& { return m.scaling; }, motion);
+}
+
+std::vector<double> Segment::breakpoints() const {
+    std::vector<double> times = scaling().breakpoints();
+    if (const auto* cart = std::get_if<CartesianMotion>(&motion)) {
+        double s = 0.0;
+        const auto& pieces = cart->path.pieces();
+        for (size_t k = 0; k + 1 < pieces.size(); ++k) times.push_back(cart->scaling.time_at(s += piece_length(pieces[k])));
+        std::sort(times.begin(), times.end());
+        times.erase(std::unique(times.begin(), times.end()), times.end());
+    }
+    return times;
 }
 
 Trajectory::Trajectory(const RobotModel& model, Vec2 start_q, std::vector<Segment> segments)
@@ -52,6 +65,7 @@ TrajectorySample Trajectory::sample_segment(size_t index, double tau) const {
         out.q = tau >= joint->scaling.duration() ? joint->q1 : Vec2(joint->q0 + dq * s.s);
         out.qd = dq * s.sd;
         out.qdd = dq * s.sdd;
+        out.reachable = within_joint_limits(model_, out.q);
         out.x = tip_position(model_, out.q);
         const Mat2 j = jacobian(model_, out.q);
         out.xd = j * out.qd;
@@ -65,6 +79,7 @@ TrajectorySample Trajectory::sample_segment(size_t index, double tau) const {
     out.xd = c.tip.dp * s.sd;
     out.xdd = c.tip.ddp * (s.sd * s.sd) + c.tip.dp * s.sdd;
     out.reachable = c.reachable;
+    out.solvable = c.solvable;
     out.damped = c.damped;
     out.q = c.joint.q;
     out.qd = c.joint.dq * s.sd;

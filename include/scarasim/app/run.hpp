@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "scarasim/motion/plan_check.hpp"
 #include "scarasim/motion/planner.hpp"
 #include "scarasim/sim/simulation.hpp"
 #include "scarasim/io/task.hpp"
@@ -26,6 +27,19 @@ struct RunResult {
     std::optional<PlanReport> plan;
     std::optional<SimulationResult> simulation;
 };
+
+/// A task's plan: its start pose, its trajectory (none without motion), the samples at the output
+/// rate and the report on the continuous motion.
+struct TaskPlan {
+    Vec2 start_q = Vec2::Zero();  ///< [rad]
+    std::optional<Trajectory> trajectory;
+    std::vector<PlanRow> rows;
+    PlanReport report;
+};
+
+/// Plans and checks a task. Errors are placed in its file: TaskFailure for what cannot be done,
+/// InputError for a plan with more rows than allowed.
+TaskPlan plan_task(const Task& task, const RobotModel& model);
 
 /// The output folder a task writes to.
 std::string output_dir_of(const Task& task, const std::string& override_dir);

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "scarasim/motion/plan_check.hpp"
 #include "scarasim/motion/planner.hpp"
 #include "scarasim/sim/simulation.hpp"
 

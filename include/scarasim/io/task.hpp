@@ -8,42 +8,14 @@
 #include <vector>
 
 #include "scarasim/core/error.hpp"
-#include "scarasim/model/kinematics.hpp"
 #include "scarasim/model/robot_model.hpp"
+#include "scarasim/motion/motion_spec.hpp"
+#include "scarasim/motion/plan_check.hpp"
 #include "scarasim/sim/controller.hpp"
 
 namespace scarasim {
 
 enum class TaskFormat { yaml, ini };
-
-/// A pose given either as joint angles or as a tip point with an elbow configuration.
-struct PoseSpec {
-    std::optional<Vec2> q;   ///< [rad]
-    std::optional<Vec2> xy;  ///< [m]
-    std::optional<Elbow> elbow;
-};
-
-enum class ProfileKind { automatic, cubic, quintic, trapezoid, scurve, time_optimal };
-const char* to_string(ProfileKind kind);
-
-struct MotionSpec {
-    std::string type;   ///< joint, line, arc, dwell, circle, rectangle, polyline, bezier
-    std::string key;    ///< "motion[2]"
-    PoseSpec to;        ///< joint: target; line, arc: to.xy
-    std::vector<Vec2> points;  ///< polyline: via points after the start; bezier: control points after the start [m]
-    std::optional<Vec2> center;  ///< arc, circle, rectangle [m]
-    bool clockwise = false;      ///< arc, circle direction
-    double radius = 0.0;         ///< circle [m]
-    Vec2 size = Vec2::Zero();    ///< rectangle width, height [m]
-    double rotation = 0.0;       ///< rectangle [rad]
-    double corner_radius = 0.0;  ///< polyline, rectangle: fillet radius [m]; 0: stop at every corner
-    std::optional<double> duration;  ///< [s]
-    std::optional<double> speed;     ///< path speed limit [m/s]
-    std::optional<double> accel;     ///< path acceleration limit [m/s^2]
-    std::optional<double> jerk;      ///< path jerk limit [m/s^3] (joint moves: [rad/s^3] per joint)
-    ProfileKind profile = ProfileKind::automatic;
-    int grid = 1000;  ///< time_optimal: intervals of the path grid
-};
 
 /// The most rows a plan or simulation may have (about 600 MB of CSV).
 constexpr double kMaxOutputRows = 2.0e6;
@@ -75,9 +47,9 @@ struct Task {
     std::string file;   ///< the task file it was read from ("" when built in code)
     TaskFormat format = TaskFormat::yaml;  ///< how keys are shown in messages
     RobotParameters robot;
-    PoseSpec start;
+    PoseTarget start;
     Vec2 start_qd = Vec2::Zero();  ///< [rad/s]
-    std::vector<MotionSpec> motion;
+    std::vector<MotionSpec> motion;  ///< entry i has the key motion_key(i), "motion[i]"
     SimulateSpec simulate;
     OutputSpec output;
     std::map<std::string, int> lines;  ///< key ("motion[2].to") -> line in the file
@@ -89,6 +61,26 @@ struct Task {
     InputError error(const std::string& key, const std::string& message) const;
     /// `key` as the file's format writes it.
     std::string display_key(const std::string& key) const;
+
+    /// The same error placed in this task's file: its line, and its key as the file writes it (an
+    /// error that already names a file is kept as it is).
+    InputError locate(const InputError& error) const;
+    TaskFailure locate(const TaskFailure& error) const;
+    /// Runs f(); an InputError or TaskFailure it throws is thrown again placed in this task's file.
+    template <typename F>
+    auto in_file(F&& f) const -> decltype(f()) {
+        try {
+            return f();
+        } catch (const InputError& e) {
+            throw locate(e);
+        } catch (const TaskFailure& e) {
+            throw locate(e);
+        }
+    }
+    /// "motion[2] (line)", "[motion.3] (line)": motion entry `index` as messages name it.
+    std::string motion_label(int index) const;
+    /// "task.yaml:14: motion[2] (line): joint 1 velocity limit: ..." (the violation with its place).
+    std::string describe(const Violation& violation) const;
 };
 
 }  // namespace scarasim

@@ -5,6 +5,7 @@
 #include <array>
 #include <string>
 
+#include "scarasim/core/enum_names.hpp"
 #include "scarasim/model/robot_model.hpp"
 
 namespace scarasim {
@@ -26,7 +27,9 @@ Mat4 dh_transform(double a, double alpha, double d, double theta);
 Mat4 forward_kinematics_dh(const RobotModel& model, const Vec2& q);
 
 enum class Elbow { righty, lefty };  ///< righty: theta2 >= 0; lefty: theta2 <= 0
-const char* to_string(Elbow elbow);
+inline constexpr NameTable<Elbow, 2> kElbowNames{{{Elbow::righty, "righty"}, {Elbow::lefty, "lefty"}}};
+inline const char* to_string(Elbow elbow) { return name_in(kElbowNames, elbow); }
+inline Elbow other(Elbow elbow) { return elbow == Elbow::righty ? Elbow::lefty : Elbow::righty; }
 
 enum class IkStatus {
     ok,

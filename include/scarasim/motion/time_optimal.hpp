@@ -58,6 +58,8 @@ public:
     double duration() const { return t_.back(); }
     double distance() const { return s_.back(); }
     ScalarState at(double t) const;
+    /// The grid times: u = sdd is constant between them.
+    const std::vector<double>& breakpoints() const { return t_; }
     const std::vector<PhasePoint>& phase() const { return phase_; }
     /// How much the limits were tightened so that they hold between grid points too (1 = not at all).
     double limit_scale() const { return scale_; }

@@ -18,6 +18,7 @@ public:
     double duration() const { return duration_; }
     double distance() const { return distance_; }
     ScalarState at(double t) const;
+    std::vector<double> breakpoints() const { return {0.0, duration_}; }
 
 private:
     double distance_, duration_, v0_, v1_, c2_ = 0.0, c3_ = 0.0;
@@ -31,6 +32,7 @@ public:
     double duration() const { return duration_; }
     double distance() const { return distance_; }
     ScalarState at(double t) const;
+    std::vector<double> breakpoints() const { return {0.0, duration_}; }
 
 private:
     double distance_, duration_, end_v_, end_a_;
@@ -52,6 +54,7 @@ public:
     double peak_velocity() const { return v_; }       ///< [path unit / s]
     double acceleration() const { return a_; }        ///< [path unit / s^2]
     ScalarState at(double t) const;
+    std::vector<double> breakpoints() const;
 
 private:
     TrapezoidProfile(double distance, double v, double a, double ta, double tc);
@@ -70,6 +73,7 @@ public:
     double peak_acceleration() const { return a_; }   ///< [path unit / s^2]
     double jerk() const { return j_; }                ///< [path unit / s^3]
     ScalarState at(double t) const;
+    std::vector<double> breakpoints() const;
 
 private:
     ScalarState accelerate(double t) const;  ///< the first half, t in [0, duration / 2]
@@ -83,6 +87,7 @@ public:
     double duration() const { return duration_; }
     double distance() const { return 0.0; }
     ScalarState at(double) const { return {}; }
+    std::vector<double> breakpoints() const { return {0.0, duration_}; }
 
 private:
     double duration_;
@@ -101,6 +106,13 @@ public:
     double distance() const;
     /// Clamped to [0, duration]: before the start it rests at 0, after the end at distance.
     ScalarState at(double t) const;
+    /// The times, from 0 to duration() in increasing order, between which s(t) is one polynomial: its
+    /// derivatives may jump only there (the phases of a trapezoid or S-curve, the grid of a
+    /// time-optimal profile).
+    std::vector<double> breakpoints() const;
+    /// The first time at which s(t) reaches `s` [s] (s(t) is non-decreasing from rest to rest);
+    /// clamped to [0, duration].
+    double time_at(double s) const;
     const Variant& profile() const { return profile_; }
 
 private:

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "scarasim/model/kinematics.hpp"
+#include "scarasim/motion/motion_spec.hpp"
 #include "scarasim/motion/path.hpp"
 #include "scarasim/motion/time_optimal.hpp"
 #include "scarasim/motion/time_scaling.hpp"
@@ -33,7 +34,8 @@ struct CartesianMotion {
 struct CartesianJointPoint {
     PathPoint tip;
     JointPathPoint joint;
-    bool reachable = true;  ///< the IK with the held elbow succeeded
+    bool solvable = true;   ///< the IK with the held elbow has a geometric solution (maybe outside the limits)
+    bool reachable = true;  ///< the IK with the held elbow succeeded within the joint limits
     bool damped = false;    ///< damped least squares was needed
 };
 CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, Elbow elbow, double s);
@@ -41,17 +43,20 @@ CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& p
 /// The same as a JointPath for the time-optimal profile; `model` and `path` must outlive it.
 JointPath cartesian_joint_path(const RobotModel& model, const Path& path, Elbow elbow);
 
+/// One segment of a trajectory. A motion entry gives one segment, or one per leg (a polyline or
+/// rectangle that stops at its corners).
 struct Segment {
-    int index = 0;          ///< position in the task's motion list, from 0
-    int line = 0;           ///< line of its definition in the task file (0: unknown)
-    std::string type;       ///< joint, line, arc, dwell, circle, rectangle, polyline, bezier
-    std::string key;        ///< its key as the task file writes it: "motion[2]" or "[motion.3]"
-    double start_time = 0;  ///< [s]
+    int index = 0;                         ///< the entry of the motion list it comes from, from 0
+    MotionType type = MotionType::dwell;  ///< that entry's type
+    double start_time = 0;                 ///< [s]
     std::variant<JointMotion, CartesianMotion> motion;
 
     double duration() const;  ///< [s]
     double end_time() const { return start_time + duration(); }
-    std::string label() const;  ///< "motion[2] (line)", "[motion.3] (line)"
+    const TimeScaling& scaling() const;
+    /// Local times [s], 0 to duration(), between which the motion is smooth: the time scaling's
+    /// breakpoints and, on a path, where one path piece meets the next.
+    std::vector<double> breakpoints() const;
 };
 
 struct TrajectorySample {
@@ -59,7 +64,10 @@ struct TrajectorySample {
     Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();  ///< [rad], [rad/s], [rad/s^2]
     Vec2 x = Vec2::Zero(), xd = Vec2::Zero(), xdd = Vec2::Zero();  ///< tip [m], [m/s], [m/s^2]
     int segment = -1;     ///< index into Trajectory::segments(), -1 before the first
-    bool reachable = true;  ///< false when the IK of a Cartesian sample failed
+    /// q solves the tip point geometrically (false only on a path, where the point is beyond reach or
+    /// inside the inner hole: q is then the nearest pose and the rates mean nothing).
+    bool solvable = true;
+    bool reachable = true;  ///< solvable and within the joint limits
     bool damped = false;    ///< damped least squares was needed (near a singularity)
 };
 

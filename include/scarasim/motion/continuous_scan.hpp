@@ -1,0 +1,87 @@
+// Extrema, excursions and integrals of quantities of a planned motion over continuous time, not over
+// output samples: the one mechanism behind every verdict and figure of a plan (plan_check) and the
+// between-grid check of the time-optimal profile.
+//
+// The motion is given as a function of time that is smooth between known breakpoints (the phases of a
+// time scaling, the joints between path pieces). Each smooth piece is sampled on a grid that is
+// refined until no joint moves more than `max_joint_step` between neighbours; every local maximum of
+// the grid values is then refined by Brent's method inside its bracket, and every crossing of a level
+// by bisection. So a quantity's maximum is found to ~1e-10 of its value whatever the output rate.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "scarasim/core/types.hpp"
+
+namespace scarasim {
+
+/// What the limits of a plan are checked on, at one instant.
+struct MotionState {
+    double t = 0.0;                                                 ///< [s]
+    Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();  ///< [rad], [rad/s], [rad/s^2]
+    Vec2 tau = Vec2::Zero();  ///< inverse-dynamics torque [N m] (NaN where not solvable)
+    Vec2 tip = Vec2::Zero();  ///< the tip point the motion asks for [m] (the path point; FK(q) for joint moves)
+    /// q solves the asked tip point geometrically (false: beyond reach or inside the inner hole; q is
+    /// then the nearest pose, and qd, qdd, tau mean nothing).
+    bool solvable = true;
+};
+
+using MotionAt = std::function<MotionState(double t)>;
+/// A scalar quantity of a state; NaN where it is not defined (it is then left out).
+using Quantity = std::function<double(const MotionState&)>;
+
+struct ScanOptions {
+    int min_intervals = 64;             ///< grid intervals over the whole span at least (spread by time)
+    double max_joint_step = 4.3633e-3;  ///< [rad] (0.25 deg): refine the grid until no joint moves more
+    long max_points = 2000000;          ///< the grid stops refining beyond this many points
+};
+
+/// A quantity's largest value and where it is.
+struct Extremum {
+    double value = -std::numeric_limits<double>::infinity();
+    double t = 0.0;  ///< [s]
+    bool found() const { return value > -std::numeric_limits<double>::infinity(); }
+};
+
+/// Where a quantity is above a level: from its first to its last crossing, and its worst point.
+struct Excursion {
+    double first = 0.0, last = 0.0;  ///< [s]
+    Extremum worst;
+};
+
+class ContinuousScan {
+public:
+    /// `breakpoints`: increasing times t_0 < ... < t_m [s]; the motion is smooth on each [t_i, t_i+1].
+    ContinuousScan(MotionAt motion, std::vector<double> breakpoints, const ScanOptions& options = {});
+
+    /// The largest value of `f` over the span (not found when f is NaN everywhere).
+    Extremum maximum(const Quantity& f) const;
+    /// The smallest value (as an Extremum of the value itself).
+    Extremum minimum(const Quantity& f) const;
+    /// Where f > level, if anywhere.
+    std::optional<Excursion> above(const Quantity& f, double level) const;
+    /// The integral of f over the span, f taken as 0 where it is NaN (Simpson's rule on the grid, which
+    /// is fine enough that this is exact to ~1e-9).
+    double integral(const Quantity& f) const;
+
+    /// The states of the grid, in time order (pieces one after the other; a breakpoint appears at the
+    /// end of one piece and the start of the next).
+    const std::vector<MotionState>& grid() const { return states_; }
+
+private:
+    struct Piece {
+        size_t begin, end;  ///< [begin, end) into states_
+    };
+    void candidates(const std::vector<double>& values, double above,
+                    std::vector<std::pair<size_t, size_t>>& brackets) const;
+    double refine_maximum(const Quantity& f, double a, double b, double fa_hint, double& t_best) const;
+    double crossing(const Quantity& f, double level, double below, double over) const;
+
+    MotionAt motion_;
+    std::vector<MotionState> states_;
+    std::vector<Piece> pieces_;
+};
+
+}  // namespace scarasim

@@ -1,0 +1,79 @@
+// Judging a planned motion: its figures (what a motor and gearbox are sized by) and its violations of
+// the robot's limits, both over continuous time (motion/continuous_scan), never over output samples.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "scarasim/core/enum_names.hpp"
+#include "scarasim/motion/continuous_scan.hpp"
+#include "scarasim/motion/trajectory.hpp"
+
+namespace scarasim {
+
+enum class ViolationKind { unreachable, elbow_change, singularity, joint_limit, velocity, acceleration, torque };
+inline constexpr NameTable<ViolationKind, 7> kViolationNames{{{ViolationKind::unreachable, "unreachable"},
+                                                             {ViolationKind::elbow_change, "elbow change"},
+                                                             {ViolationKind::singularity, "singularity"},
+                                                             {ViolationKind::joint_limit, "joint limit"},
+                                                             {ViolationKind::velocity, "velocity limit"},
+                                                             {ViolationKind::acceleration, "acceleration limit"},
+                                                             {ViolationKind::torque, "torque limit"}}};
+inline const char* to_string(ViolationKind kind) { return name_in(kViolationNames, kind); }
+
+/// One kind of violation in one segment (and one joint, where it applies).
+struct Violation {
+    ViolationKind kind = ViolationKind::unreachable;
+    int segment = -1;     ///< index into the trajectory's segments
+    int motion = -1;      ///< the entry of the motion list that segment comes from
+    int joint = -1;       ///< 0 or 1; -1 where it is not about one joint
+    double time = 0.0;        ///< where it starts: the first time over the limit [s]
+    double time_end = 0.0;    ///< the last time over the limit [s]
+    double worst_time = 0.0;  ///< [s]
+    Vec2 point = Vec2::Zero();  ///< tip position at `time` [m]
+    /// The worst value (SI): [m] from the base (unreachable), [rad] (joint limit, elbow change: the
+    /// position; singularity: the distance of theta2 from the singular angle), [rad/s], [rad/s^2], [N m].
+    double value = 0.0;
+    double limit = 0.0;       ///< what it is held against (SI); the inner radius for a point in the hole
+    bool inner_hole = false;  ///< unreachable: inside the inner hole (else beyond the reach)
+    /// What it says, without its place: "joint 1 velocity limit: 437.2 deg/s against 415 deg/s from
+    /// t = 0.105 s to 0.145 s, worst at t = 0.125 s". The task prefixes "file:line: motion[2] (line): ".
+    std::string describe() const;
+};
+
+/// The figures of a plan, from its continuous motion.
+struct PlanMetrics {
+    double duration = 0.0;         ///< [s]
+    Vec2 peak_qd = Vec2::Zero();   ///< max |qd| per joint [rad/s]
+    Vec2 peak_qdd = Vec2::Zero();  ///< max |qdd| per joint [rad/s^2]
+    Vec2 peak_tau = Vec2::Zero();  ///< max |tau| per joint [N m]
+    Vec2 rms_tau = Vec2::Zero();   ///< sqrt(1/T integral of tau^2 dt) per joint [N m]
+    Vec2 peak_power = Vec2::Zero();  ///< max |tau_j qd_j|, mechanical power per joint [W]
+    Vec2 energy = Vec2::Zero();      ///< integral of |tau_j qd_j| dt over the plan [J]
+    double min_abs_det_j = 0.0;      ///< [m^2]
+    double path_length = 0.0;        ///< length of the tip's path [m]
+};
+
+struct PlanReport {
+    PlanMetrics metrics;
+    /// Geometry first (it explains the rest), then in time order.
+    std::vector<Violation> violations;
+    bool feasible() const { return violations.empty(); }
+};
+
+/// Relative tolerance on the velocity, acceleration and torque limits (what the time-optimal profile
+/// promises to hold).
+inline constexpr double kLimitTolerance = 1.0e-6;
+/// Tolerance on the joint position limits [rad].
+inline constexpr double kJointLimitTolerance = 1.0e-9;
+/// A path of the tip must keep theta2 this far from its singular angles (0 and +-pi) [rad].
+inline constexpr double kSingularityDistance = 1.0e-3;
+
+/// Judges the whole motion: the tip within reach, the elbow held, away from singularities (paths), the
+/// joint, velocity, acceleration and torque limits — everywhere in time, not only at samples.
+PlanReport check_plan(const Trajectory& trajectory, const RobotModel& model);
+
+/// The state of segment `segment` at global time t [s], as check_plan sees it.
+MotionState segment_state(const Trajectory& trajectory, const RobotModel& model, size_t segment, double t);
+
+}  // namespace scarasim

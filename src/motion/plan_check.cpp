@@ -1,0 +1,223 @@
+#include "scarasim/motion/plan_check.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <tuple>
+
+#include "scarasim/core/error.hpp"
+#include "scarasim/model/dynamics.hpp"
+#include "scarasim/motion/motion_geometry.hpp"
+
+namespace scarasim {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kReachTolerance = 1.0e-12;  // on cos(theta2), as the IK decides reachability
+
+// cos(theta2) that the tip point asks for: beyond [-1, 1] it is out of reach.
+double cos_q2(const RobotModel& model, const Vec2& p) {
+    return (p.squaredNorm() - model.link_lengths_squared()) * model.inverse_two_l1_l2();
+}
+
+// A quantity of the states where q solves the tip point (NaN elsewhere).
+template <typename F>
+Quantity where_solvable(F f) {
+    return [f](const MotionState& s) { return s.solvable ? f(s) : kNaN; };
+}
+
+struct SegmentJudge {
+    const Trajectory& trajectory;
+    const RobotModel& model;
+    size_t index;
+    const Segment& segment;
+    ContinuousScan scan;
+    std::vector<Violation>& violations;
+
+    SegmentJudge(const Trajectory& tr, const RobotModel& m, size_t i, std::vector<Violation>& out)
+        : trajectory(tr),
+          model(m),
+          index(i),
+          segment(tr.segments()[i]),
+          scan([&tr, &m, i](double t) { return segment_state(tr, m, i, t); }, global_breakpoints(tr.segments()[i])),
+          violations(out) {}
+
+    static std::vector<double> global_breakpoints(const Segment& s) {
+        std::vector<double> times = s.breakpoints();
+        for (double& t : times) t += s.start_time;
+        return times;
+    }
+
+    Violation& flag(ViolationKind kind, int joint, const Excursion& e, double value, double limit) {
+        Violation v;
+        v.kind = kind;
+        v.segment = static_cast<int>(index);
+        v.motion = segment.index;
+        v.joint = joint;
+        v.time = e.first;
+        v.time_end = e.last;
+        v.worst_time = e.worst.t;
+        v.point = segment_state(trajectory, model, index, e.first).tip;
+        v.value = value;
+        v.limit = limit;
+        violations.push_back(v);
+        return violations.back();
+    }
+
+    bool cartesian() const { return std::holds_alternative<CartesianMotion>(segment.motion); }
+
+    void check_geometry() {
+        if (!cartesian()) return;
+        const Elbow elbow = std::get<CartesianMotion>(segment.motion).elbow;
+        // Within reach: cos(theta2) of the asked point within [-1, 1].
+        const auto outer = scan.above([&](const MotionState& s) { return cos_q2(model, s.tip); }, 1.0 + kReachTolerance);
+        if (outer)
+            flag(ViolationKind::unreachable, -1, *outer, segment_state(trajectory, model, index, outer->worst.t).tip.norm(),
+                 model.reach());
+        const auto inner = scan.above([&](const MotionState& s) { return -cos_q2(model, s.tip); }, 1.0 + kReachTolerance);
+        if (inner) {
+            Violation& v = flag(ViolationKind::unreachable, -1, *inner,
+                                segment_state(trajectory, model, index, inner->worst.t).tip.norm(), model.inner_radius());
+            v.inner_hole = true;
+        }
+        // The joint limits with the elbow held; an elbow change where the other elbow would do.
+        for (int j = 0; j < 2; ++j) {
+            for (const bool upper : {true, false}) {
+                const double sign = upper ? 1.0 : -1.0;
+                const double limit = upper ? model.q_max()[j] : model.q_min()[j];
+                const auto over = scan.above(where_solvable([j, sign](const MotionState& s) { return sign * s.q[j]; }),
+                                             sign * limit + kJointLimitTolerance);
+                if (!over) continue;
+                const Vec2 tip = segment_state(trajectory, model, index, over->worst.t).tip;
+                const bool other_elbow_reaches = inverse_kinematics(model, tip, other(elbow)).ok();
+                flag(other_elbow_reaches ? ViolationKind::elbow_change : ViolationKind::joint_limit, j, *over,
+                     sign * over->worst.value, limit);
+            }
+        }
+        // Away from the singular poses.
+        const auto singular = scan.above(where_solvable([](const MotionState& s) { return -singularity_distance(s.q); }),
+                                         -kSingularityDistance);
+        if (singular) flag(ViolationKind::singularity, -1, *singular, -singular->worst.value, kSingularityDistance);
+    }
+
+    void check_rate_limit(const std::optional<Vec2>& limit, ViolationKind kind, Vec2 (*value)(const MotionState&)) {
+        if (!limit) return;
+        for (int j = 0; j < 2; ++j) {
+            const auto over = scan.above(where_solvable([j, value](const MotionState& s) { return std::abs(value(s)[j]); }),
+                                         (*limit)[j] * (1.0 + kLimitTolerance));
+            if (over) flag(kind, j, *over, over->worst.value, (*limit)[j]);
+        }
+    }
+
+    void check_limits() {
+        const RobotParameters& p = model.parameters();
+        check_rate_limit(p.max_velocity, ViolationKind::velocity, [](const MotionState& s) { return s.qd; });
+        check_rate_limit(p.max_acceleration, ViolationKind::acceleration, [](const MotionState& s) { return s.qdd; });
+        check_rate_limit(p.max_torque, ViolationKind::torque, [](const MotionState& s) { return s.tau; });
+    }
+
+    void measure(PlanMetrics& m) {
+        for (int j = 0; j < 2; ++j) {
+            auto peak = [&](auto f) {
+                const Extremum e = scan.maximum(where_solvable(f));
+                return e.found() ? e.value : 0.0;
+            };
+            m.peak_qd[j] = std::max(m.peak_qd[j], peak([j](const MotionState& s) { return std::abs(s.qd[j]); }));
+            m.peak_qdd[j] = std::max(m.peak_qdd[j], peak([j](const MotionState& s) { return std::abs(s.qdd[j]); }));
+            m.peak_tau[j] = std::max(m.peak_tau[j], peak([j](const MotionState& s) { return std::abs(s.tau[j]); }));
+            m.peak_power[j] = std::max(m.peak_power[j], peak([j](const MotionState& s) { return std::abs(s.tau[j] * s.qd[j]); }));
+            m.rms_tau[j] += scan.integral(where_solvable([j](const MotionState& s) { return s.tau[j] * s.tau[j]; }));
+            m.energy[j] += scan.integral(where_solvable([j](const MotionState& s) { return std::abs(s.tau[j] * s.qd[j]); }));
+        }
+        const Extremum det = scan.minimum(where_solvable([this](const MotionState& s) {
+            return std::abs(jacobian_determinant(model, s.q));
+        }));
+        if (det.found()) m.min_abs_det_j = std::min(m.min_abs_det_j, det.value);
+        if (const auto* cart = std::get_if<CartesianMotion>(&segment.motion))
+            m.path_length += cart->path.length();
+        else
+            m.path_length += scan.integral([this](const MotionState& s) { return tip_velocity(model, s.q, s.qd).norm(); });
+    }
+};
+
+std::string angle_text(double rad) { return format_number(std::round(rad_to_deg(rad) * 1e4) / 1e4); }
+
+}  // namespace
+
+MotionState segment_state(const Trajectory& trajectory, const RobotModel& model, size_t segment, double t) {
+    const Segment& seg = trajectory.segments()[segment];
+    const TrajectorySample s = trajectory.sample_segment(segment, t - seg.start_time);
+    MotionState m;
+    m.t = t;
+    m.q = s.q;
+    m.qd = s.qd;
+    m.qdd = s.qdd;
+    m.tip = s.x;
+    m.solvable = s.solvable;
+    m.tau = s.solvable ? inverse_dynamics(model, s.q, s.qd, s.qdd) : Vec2::Constant(kNaN);
+    return m;
+}
+
+PlanReport check_plan(const Trajectory& trajectory, const RobotModel& model) {
+    PlanReport report;
+    PlanMetrics& m = report.metrics;
+    m.duration = trajectory.duration();
+    m.min_abs_det_j = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < trajectory.segments().size(); ++i) {
+        SegmentJudge judge(trajectory, model, i, report.violations);
+        judge.check_geometry();
+        judge.check_limits();
+        judge.measure(m);
+    }
+    if (!std::isfinite(m.min_abs_det_j)) m.min_abs_det_j = 0.0;
+    if (m.duration > 0.0) m.rms_tau = (m.rms_tau / m.duration).cwiseSqrt();
+    else m.rms_tau.setZero();
+    std::sort(report.violations.begin(), report.violations.end(), [](const Violation& a, const Violation& b) {
+        return std::make_tuple(static_cast<int>(a.kind), a.time, a.segment, a.joint) <
+               std::make_tuple(static_cast<int>(b.kind), b.time, b.segment, b.joint);
+    });
+    return report;
+}
+
+std::string Violation::describe() const {
+    std::ostringstream out;
+    out.precision(4);
+    const bool angular = kind == ViolationKind::velocity || kind == ViolationKind::acceleration;
+    const char* unit = kind == ViolationKind::velocity       ? "deg/s"
+                       : kind == ViolationKind::acceleration ? "deg/s^2"
+                                                             : "N m";
+    auto span = [&] {
+        std::ostringstream s;
+        s.precision(4);
+        s << "from t = " << time << " s to " << time_end << " s, worst at t = " << worst_time << " s";
+        return s.str();
+    };
+    switch (kind) {
+        case ViolationKind::unreachable:
+            out << "point " << point_text(point) << " at t = " << time << " s is "
+                << (inner_hole ? "inside the inner hole of the workspace (radius " : "outside the workspace (reach ")
+                << limit << " m; " << span() << ", " << value << " m from the base)";
+            break;
+        case ViolationKind::elbow_change:
+            out << "the path needs an elbow change near " << point_text(point) << " at t = " << time << " s (joint "
+                << joint + 1 << " would pass its limit " << angle_text(limit) << " deg, reaching " << angle_text(value)
+                << " deg); split it with a joint move";
+            break;
+        case ViolationKind::joint_limit:
+            out << "joint " << joint + 1 << " would reach " << angle_text(value) << " deg, beyond its limit "
+                << angle_text(limit) << " deg, " << span() << " (the other elbow cannot reach these points either)";
+            break;
+        case ViolationKind::singularity:
+            out << "the path passes through a singularity near " << point_text(point) << " at t = " << time
+                << " s (theta2 within " << rad_to_deg(value) << " deg of the singular pose); use a joint move";
+            break;
+        default:
+            out << "joint " << joint + 1 << " " << to_string(kind) << ": " << (angular ? rad_to_deg(value) : value) << " "
+                << unit << " against " << (angular ? rad_to_deg(limit) : limit) << " " << unit << " " << span();
+    }
+    return out.str();
+}
+
+}  // namespace scarasim
