@@ -139,7 +139,8 @@ void BM_TimeOptimalLine300mm(benchmark::State& s) {
     p.max_torque = Vec2(60, 25);
     const RobotModel model(p);
     const Path path = Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15));
-    const JointPath along = cartesian_joint_path(model, path, Elbow::righty);
+    const PathBranch branch(model, path, Elbow::righty, inverse_kinematics(model, path.start(), Elbow::righty).q[0]);
+    const JointPath along = cartesian_joint_path(model, path, branch);
     for (auto _ : s) {
         const TimeOptimalProfile profile(model, along, path.length());
         benchmark::DoNotOptimize(profile.duration());

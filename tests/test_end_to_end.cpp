@@ -82,7 +82,7 @@ TEST_F(EndToEnd, DemoWritesEveryOutput) {
     EXPECT_NE(summary.find("\"status\": \"ok\""), std::string::npos);
     EXPECT_NE(summary.find("\"rhs_evaluations\""), std::string::npos);
     const std::string plan = slurp(dir / "demo" / "plan.csv");
-    EXPECT_EQ(plan.substr(0, plan.find('\n')), "t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j");
+    EXPECT_EQ(plan.substr(0, plan.find('\n')), "t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,reachable");
     const std::string sim = slurp(dir / "demo" / "sim.csv");
     EXPECT_EQ(sim.substr(0, sim.find('\n')), "t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,energy,q1_ref,q2_ref,x_ref,y_ref,e_xy");
 }

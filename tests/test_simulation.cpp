@@ -92,17 +92,19 @@ TEST(Simulation, JointLimitStopsTheRunAtTheCrossing) {
     const SimulationResult r = simulate(model, none, q0, Vec2::Zero(), o);
     ASSERT_TRUE(r.limit_event.has_value());
     EXPECT_EQ(r.limit_event->joint, 0);
-    EXPECT_NEAR(r.rows.back().q[0], deg_to_rad(-60.0), 1e-9);
+    // The event is where joint 1 passes its limit by the tolerance.
+    const double passed = deg_to_rad(-60.0) - joint_limit_tolerance(o);
+    EXPECT_NEAR(r.rows.back().q[0], passed, 1e-9);
     EXPECT_LT(r.limit_event->velocity, 0.0);
-    // Reference crossing: bisect the RK4 solution for q1(t) = -60 deg.
+    // Reference crossing: bisect the RK4 solution for q1(t) = -60 deg - tolerance.
     const RobotModel free(test::seed_vertical_arm());
     Vec4 y0;
     y0 << q0, 0.0, 0.0;
     double lo = 0.0, hi = r.limit_event->time + 0.05;
-    ASSERT_LT(rk4_free_motion(free, y0, hi, 20000)[0], deg_to_rad(-60.0));
+    ASSERT_LT(rk4_free_motion(free, y0, hi, 20000)[0], passed);
     for (int i = 0; i < 40; ++i) {
         const double mid = 0.5 * (lo + hi);
-        (rk4_free_motion(free, y0, mid, 20000)[0] > deg_to_rad(-60.0) ? lo : hi) = mid;
+        (rk4_free_motion(free, y0, mid, 20000)[0] > passed ? lo : hi) = mid;
     }
     EXPECT_NEAR(r.limit_event->time, 0.5 * (lo + hi), 1e-7);
     // Rows up to the event are kept, on the output grid.

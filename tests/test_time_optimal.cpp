@@ -161,7 +161,8 @@ TEST(TimeOptimal, EndSpeedsAreHonoured) {
     const Task task = task_with(kLine);
     const RobotModel model(task.robot);
     const Path path = Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15));
-    const JointPath along = cartesian_joint_path(model, path, Elbow::righty);
+    const PathBranch branch(model, path, Elbow::righty, inverse_kinematics(model, path.start(), Elbow::righty).q[0]);
+    const JointPath along = cartesian_joint_path(model, path, branch);
     TimeOptimalOptions o;
     o.v0 = 0.5;
     o.v1 = 1.0;

@@ -1,6 +1,7 @@
 #include "scarasim/app/run.hpp"
 
 #include <filesystem>
+#include <limits>
 #include <ostream>
 #include <sstream>
 
@@ -17,12 +18,22 @@ namespace {
 
 std::vector<double> vec(const Vec2& v) { return {v[0], v[1]}; }
 
-void write_plan_csv(const std::string& path, const std::vector<PlanRow>& rows) {
-    CsvWriter csv(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j"});
+// x, y are FK of q on every row. Where a path point is out of reach, q is the nearest pose and the rates
+// and torques are left empty (they describe nothing); `reachable` is 0 where the robot cannot be at the
+// planned point within its joint limits.
+void write_plan_csv(const std::string& path, const RobotModel& model, const std::vector<PlanRow>& rows) {
+    CsvWriter csv(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j",
+                         "reachable"});
+    constexpr double empty = std::numeric_limits<double>::quiet_NaN();
     for (const PlanRow& r : rows) {
         const TrajectorySample& s = r.sample;
-        csv.row({s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1],
-                 s.xd[0], s.xd[1], r.det_j});
+        if (s.solvable) {
+            csv.row({s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1],
+                     s.xd[0], s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0});
+        } else {
+            const Vec2 x = tip_position(model, s.q);
+            csv.row({s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0});
+        }
     }
     csv.commit();
 }
@@ -253,7 +264,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
             plot.trajectory = &*planned.trajectory;
             plot.plan_rows = &planned.rows;
             plot.report = &*result.plan;
-            write_plan_csv((dir / "plan.csv").string(), planned.rows);
+            write_plan_csv((dir / "plan.csv").string(), model, planned.rows);
             if (!options.quiet) print_plan_report(log, task, planned.report);
         }
         if (result.plan && !result.plan->feasible()) {
@@ -262,8 +273,8 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
             const RobotModel controller_model(task.simulate.controller_robot.value_or(task.robot));
             const Vec2 q0 = task.simulate.initial_q.value_or(planned.start_q);
             const Vec2 qd0 = task.simulate.initial_qd.value_or(task.start_qd);
-            if (!within_joint_limits(model, q0, 0.0))
-                throw TaskFailure(task.error("simulate.initial.q", "the initial joint angles are outside the joint limits").what());
+            if (!within_joint_limits(model, q0))
+                throw task.locate(TaskFailure("simulate.initial.q", "the initial joint angles are outside the joint limits"));
             controller.emplace(task.simulate.controller, controller_model, task.simulate.kp, task.simulate.kd,
                                planned.trajectory ? &*planned.trajectory : nullptr, planned.start_q);
             sim_options.duration = task.simulate.duration.value_or(planned.trajectory ? planned.trajectory->duration() : 0.0);

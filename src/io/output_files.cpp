@@ -49,6 +49,7 @@ void CsvWriter::row(const std::vector<double>& values) {
     char buffer[32];
     for (size_t i = 0; i < values.size(); ++i) {
         if (i) pending_ += ',';
+        if (std::isnan(values[i])) continue;  // an empty cell: not computed
         const auto r = std::to_chars(buffer, buffer + sizeof buffer, values[i]);
         pending_.append(buffer, r.ptr);
     }

@@ -70,7 +70,7 @@ struct SegmentJudge {
 
     void check_geometry() {
         if (!cartesian()) return;
-        const Elbow elbow = std::get<CartesianMotion>(segment.motion).elbow;
+        const Elbow elbow = std::get<CartesianMotion>(segment.motion).elbow();
         // Within reach: cos(theta2) of the asked point within [-1, 1].
         const auto outer = scan.above([&](const MotionState& s) { return cos_q2(model, s.tip); }, 1.0 + kReachTolerance);
         if (outer)

@@ -169,15 +169,15 @@ Trajectory plan_motion(const RobotModel& model, const Vec2& start_q, const std::
         for (Path& path : tip_paths(m, i, tip_position(model, q))) {
             Segment leg = seg;
             const double length = path.length();
-            const JointPath along = cartesian_joint_path(model, path, elbow);
+            PathBranch branch(model, path, elbow, q[0]);
+            const JointPath along = cartesian_joint_path(model, path, branch);
             std::vector<double> joints;  // where one path piece meets the next
             double at = 0.0;
             for (const PathPiece& piece : path.pieces()) joints.push_back(at += piece_length(piece));
             TimeScaling scaling = make_scaling(model, m, i, length, path_scalar_limits(m), along, joints);
-            leg.motion = CartesianMotion{std::move(path), std::move(scaling), elbow};
+            q = cartesian_joint_point(model, path, branch, length).joint.q;
+            leg.motion = CartesianMotion{std::move(path), std::move(scaling), std::move(branch)};
             segments.push_back(leg);
-            const auto& cart = std::get<CartesianMotion>(segments.back().motion);
-            q = inverse_kinematics(model, cart.path.end(), elbow).q;
         }
     }
     for (const Segment& s : segments)

@@ -1,13 +1,71 @@
 #include "scarasim/motion/trajectory.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace scarasim {
 
-CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, Elbow elbow, double s) {
+namespace {
+constexpr double kTurn = 2.0 * kPi;
+constexpr double kMaxTableStep = kPi / 4.0;  // [rad] of theta1 between neighbouring table points
+constexpr int kTableRefinements = 24;
+}  // namespace
+
+PathBranch::PathBranch(const RobotModel& model, const Path& path, Elbow elbow, double start_q1) : elbow_(elbow) {
+    const double length = path.length();
+    auto ik_q1 = [&](double s) { return inverse_kinematics(model, path.at(s).p, elbow).q[0]; };
+    const int n = 64;
+    for (int k = 0; k <= n; ++k) s_.push_back(length * k / n);
+    std::vector<double> raw;
+    for (double s : s_) raw.push_back(ik_q1(s));
+    // Halve where theta1 (modulo a turn) changes too much to tell its turn from its neighbours'.
+    for (int round = 0; round < kTableRefinements; ++round) {
+        std::vector<double> s2, raw2;
+        bool split = false;
+        for (size_t k = 0; k + 1 < s_.size(); ++k) {
+            s2.push_back(s_[k]);
+            raw2.push_back(raw[k]);
+            const double mid = 0.5 * (s_[k] + s_[k + 1]);
+            if (std::abs(wrap_angle(raw[k + 1] - raw[k])) > kMaxTableStep && mid > s_[k] && mid < s_[k + 1]) {
+                s2.push_back(mid);
+                raw2.push_back(ik_q1(mid));
+                split = true;
+            }
+        }
+        s2.push_back(s_.back());
+        raw2.push_back(raw.back());
+        s_.swap(s2);
+        raw.swap(raw2);
+        if (!split) break;
+    }
+    q1_.resize(raw.size());
+    q1_[0] = raw[0] + kTurn * std::round((start_q1 - raw[0]) / kTurn);
+    for (size_t k = 1; k < raw.size(); ++k) q1_[k] = q1_[k - 1] + wrap_angle(raw[k] - raw[k - 1]);
+}
+
+double PathBranch::continuous_q1(double s, double q1) const {
+    if (s_.empty()) return q1;
+    const size_t hi = static_cast<size_t>(std::upper_bound(s_.begin(), s_.end(), s) - s_.begin());
+    double reference;
+    if (hi == 0) reference = q1_.front();
+    else if (hi >= s_.size()) reference = q1_.back();
+    else {
+        const double u = (s - s_[hi - 1]) / (s_[hi] - s_[hi - 1]);
+        reference = q1_[hi - 1] + u * (q1_[hi] - q1_[hi - 1]);
+    }
+    return q1 + kTurn * std::round((reference - q1) / kTurn);
+}
+
+CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, const PathBranch& branch, double s) {
     CartesianJointPoint c;
     c.tip = path.at(s);
-    const IkSolution ik = inverse_kinematics(model, c.tip.p, elbow);
+    IkSolution ik = inverse_kinematics(model, c.tip.p, branch.elbow());
+    const double q1 = branch.continuous_q1(s, ik.q[0]);
+    if (q1 != ik.q[0]) {  // another turn of theta1: its limits decide again
+        ik.q[0] = q1;
+        if (ik.status == IkStatus::ok || ik.status == IkStatus::outside_joint_limit)
+            ik.status = within_joint_limits(model, ik.q) ? IkStatus::ok : IkStatus::outside_joint_limit;
+    }
     c.reachable = ik.ok();
     c.solvable = ik.status == IkStatus::ok || ik.status == IkStatus::outside_joint_limit;
     c.joint.q = ik.q;
@@ -19,8 +77,8 @@ CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& p
     return c;
 }
 
-JointPath cartesian_joint_path(const RobotModel& model, const Path& path, Elbow elbow) {
-    return [&model, &path, elbow](double s) { return cartesian_joint_point(model, path, elbow, s).joint; };
+JointPath cartesian_joint_path(const RobotModel& model, const Path& path, const PathBranch& branch) {
+    return [&model, &path, &branch](double s) { return cartesian_joint_point(model, path, branch, s).joint; };
 }
 
 double Segment::duration() const {
@@ -74,7 +132,7 @@ TrajectorySample Trajectory::sample_segment(size_t index, double tau) const {
     }
     const auto& cart = std::get<CartesianMotion>(segment.motion);
     const ScalarState s = cart.scaling.at(tau);
-    const CartesianJointPoint c = cartesian_joint_point(model_, cart.path, cart.elbow, s.s);
+    const CartesianJointPoint c = cartesian_joint_point(model_, cart.path, cart.branch, s.s);
     out.x = c.tip.p;
     out.xd = c.tip.dp * s.sd;
     out.xdd = c.tip.ddp * (s.sd * s.sd) + c.tip.dp * s.sdd;

@@ -10,8 +10,12 @@
 
 namespace scarasim {
 
-ArmOde::ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots)
-    : plant_(plant), controller_(controller), limits_(joint_limit_roots) {}
+ArmOde::ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots, double band)
+    : plant_(plant), controller_(controller), limits_(joint_limit_roots), band_(band) {}
+
+double joint_limit_tolerance(const SimulationOptions& options) {
+    return options.joint_limit_tolerance.value_or(std::max(1.0e-6, 100.0 * options.rtol));
+}
 
 Vec2 ArmOde::saturate(const Vec2& tau) const {
     const auto& max = plant_.parameters().max_torque;
@@ -33,8 +37,8 @@ void ArmOde::rhs(double t, const double* y, double* ydot) {
 
 void ArmOde::roots(double, const double* y, double* g) {
     for (int j = 0; j < 2; ++j) {
-        g[2 * j] = y[j] - plant_.q_min()[j];
-        g[2 * j + 1] = plant_.q_max()[j] - y[j];
+        g[2 * j] = y[j] - (plant_.q_min()[j] - band_);
+        g[2 * j + 1] = (plant_.q_max()[j] + band_) - y[j];
     }
 }
 
@@ -43,10 +47,10 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
     const auto started = std::chrono::steady_clock::now();
     SimulationResult result;
     const bool limits = options.stop_at_joint_limits;
-    if (limits && !within_joint_limits(plant, q0, 0.0))
+    const double band = joint_limit_tolerance(options);
+    if (limits && !within_joint_limits(plant, q0, band))
         throw std::invalid_argument("the initial joint angles are outside the joint limits");
-    ArmOde ode(plant, controller, limits && !(q0.array() == plant.q_min().array()).any() &&
-                                      !(q0.array() == plant.q_max().array()).any());
+    ArmOde ode(plant, controller, limits, band);
     CvodeIntegrator integrator(ode, options.method, options.rtol, options.atol);
     double y[4] = {q0[0], q0[1], qd0[0], qd0[1]};
     integrator.reset(0.0, y);

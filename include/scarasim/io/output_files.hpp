@@ -27,7 +27,7 @@ private:
     bool committed_ = false;
 };
 
-/// CSV with a header line and rows of doubles.
+/// CSV with a header line and rows of doubles; a NaN is written as an empty cell (not computed).
 class CsvWriter {
 public:
     CsvWriter(const std::string& path, const std::vector<std::string>& columns);

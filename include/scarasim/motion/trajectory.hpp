@@ -20,12 +20,29 @@ struct JointMotion {
     TimeScaling scaling;  ///< distance 1
 };
 
+/// How the arm runs along a path: the elbow it holds, and the turn of theta1. The closed-form IK gives
+/// theta1 modulo a turn; along the path theta1 must run on continuously from the pose it starts at (a
+/// circle around the base turns theta1 past +-180 deg). A table of theta1 at points of the path, close
+/// enough that theta1 turns less than 45 deg between them, picks the turn.
+class PathBranch {
+public:
+    PathBranch(const RobotModel& model, const Path& path, Elbow elbow, double start_q1);
+    Elbow elbow() const { return elbow_; }
+    /// `q1` [rad] (an IK solution at path position s [m]) moved by whole turns to run on continuously.
+    double continuous_q1(double s, double q1) const;
+
+private:
+    Elbow elbow_;
+    std::vector<double> s_, q1_;  ///< path positions [m] and theta1 there [rad]
+};
+
 /// x(t) = path(s(t)); q from closed-form IK with the elbow held, qd = J^-1 xd,
 /// qdd = J^-1 (xdd - Jdot qd), xd = p'(s) sd, xdd = p''(s) sd^2 + p'(s) sdd.
 struct CartesianMotion {
     Path path;
     TimeScaling scaling;  ///< distance = path length [m]
-    Elbow elbow;
+    PathBranch branch;
+    Elbow elbow() const { return branch.elbow(); }
 };
 
 /// A point of the joint-space image of a Cartesian path, with the elbow held:
@@ -38,10 +55,10 @@ struct CartesianJointPoint {
     bool reachable = true;  ///< the IK with the held elbow succeeded within the joint limits
     bool damped = false;    ///< damped least squares was needed
 };
-CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, Elbow elbow, double s);
+CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, const PathBranch& branch, double s);
 
-/// The same as a JointPath for the time-optimal profile; `model` and `path` must outlive it.
-JointPath cartesian_joint_path(const RobotModel& model, const Path& path, Elbow elbow);
+/// The same as a JointPath for the time-optimal profile; `model`, `path` and `branch` must outlive it.
+JointPath cartesian_joint_path(const RobotModel& model, const Path& path, const PathBranch& branch);
 
 /// One segment of a trajectory. A motion entry gives one segment, or one per leg (a polyline or
 /// rectangle that stops at its corners).

@@ -14,10 +14,11 @@ namespace scarasim {
 
 /// The closed-loop arm as an ODE for CVODE: y = [q1, q2, qd1, qd2],
 ///   ydot = [qd, M(q)^-1 (sat(tau(t, q, qd)) - b(q, qd) - g(q) - tau_f(qd))],
-/// and, when asked, root functions g = [q1 - min1, max1 - q1, q2 - min2, max2 - q2].
+/// and, when asked, root functions g = [q1 - (min1 - band), (max1 + band) - q1, ...]: a joint passes its
+/// limit by more than `band` [rad].
 class ArmOde final : public OdeSystem {
 public:
-    ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots);
+    ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots, double band = 0.0);
     int size() const override { return 4; }
     int root_count() const override { return limits_ ? 4 : 0; }
     void rhs(double t, const double* y, double* ydot) override;
@@ -31,6 +32,7 @@ private:
     const RobotModel& plant_;
     const Controller& controller_;
     bool limits_;
+    double band_;
 };
 
 struct SimulationOptions {
@@ -40,7 +42,14 @@ struct SimulationOptions {
     double atol = 1.0e-10;
     CvodeIntegrator::Method method = CvodeIntegrator::Method::bdf;
     bool stop_at_joint_limits = true;
+    /// A joint limit stops the run where a joint passes it by more than this [rad]. Default
+    /// max(1e-6 rad, 100 rtol): far below any encoder's resolution, and above the integration error of
+    /// a plan that runs exactly to a limit (so a feasible plan under an exact model is not stopped).
+    std::optional<double> joint_limit_tolerance;
 };
+
+/// The tolerance a simulation with these options uses [rad].
+double joint_limit_tolerance(const SimulationOptions& options);
 
 struct SimRow {
     double t = 0.0;                                                 ///< [s]
@@ -55,7 +64,7 @@ struct SimRow {
 struct JointLimitEvent {
     double time;      ///< [s]
     int joint;        ///< 0 or 1
-    double position;  ///< [rad], the limit
+    double position;  ///< [rad], the limit it passed (by joint_limit_tolerance)
     double velocity;  ///< [rad/s] at the crossing
 };
 
