@@ -11,11 +11,23 @@ endif()
 option(SCARASIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SCARASIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SCARASIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(SCARASIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only): the library with -fsanitize=fuzzer-no-link,address,undefined" OFF)
 option(SCARASIM_STATIC_DEPS "Link SUNDIALS, yaml-cpp, inih, Boost and the C++ runtime statically where their archives exist, into a non-PIE executable (start-up: 4.5 -> 3.0 ms a run)" ON)
 
 add_compile_options(-Wall -Wextra)
 if(SCARASIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# The fuzz build (scripts/fuzz.sh, its own build folder): everything instrumented for coverage and
+# checked by ASan and UBSan; the fuzz targets add -fsanitize=fuzzer (libFuzzer's main) when linked.
+if(SCARASIM_FUZZ AND NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(WARNING "SCARASIM_FUZZ needs clang (libFuzzer); ignored with ${CMAKE_CXX_COMPILER_ID}. "
+                  "Configure a separate build folder with CC=clang CXX=clang++, or run scripts/fuzz.sh")
+  set(SCARASIM_FUZZ OFF)
+endif()
+if(SCARASIM_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -87,7 +99,7 @@ add_executable(scarasim src/cli/main.cpp)
 target_link_libraries(scarasim PRIVATE scarasim_cli)
 # Start-up is paid by every run of a sweep: a position-dependent executable with libstdc++ and libgcc
 # linked in has no symbols to look up and no relocations to apply when it is loaded.
-if(SCARASIM_STATIC_DEPS AND NOT SCARASIM_SANITIZE)
+if(SCARASIM_STATIC_DEPS AND NOT SCARASIM_SANITIZE AND NOT SCARASIM_FUZZ)
   target_link_options(scarasim PRIVATE -no-pie -static-libstdc++ -static-libgcc)
 endif()
 
@@ -97,4 +109,7 @@ if(SCARASIM_BUILD_TESTS)
 endif()
 if(SCARASIM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(SCARASIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -1,0 +1,4 @@
+name: merge
+base: &b {type: dwell, duration: 1}
+motion:
+  - <<: *b

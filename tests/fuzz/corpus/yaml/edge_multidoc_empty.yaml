@@ -1,0 +1,7 @@
+name:
+robot: {}
+start: ~
+motion: []
+simulate: {duration: 1}
+---
+name: second

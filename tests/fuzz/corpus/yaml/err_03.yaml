@@ -1,0 +1,1 @@
+robot: {links: [{length: -1, com: 2}]}

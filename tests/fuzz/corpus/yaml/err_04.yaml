@@ -1,0 +1,1 @@
+robot: {links: [{length: 0.3}]}

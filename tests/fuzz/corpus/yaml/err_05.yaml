@@ -1,0 +1,1 @@
+robot: {joint_limits: [[1, 0], [0, 1]]}

@@ -1,0 +1,1 @@
+robot: {joint_limits: [1, 2, 3]}

@@ -1,0 +1,1 @@
+robot: {max_velocity: [0, -1]}

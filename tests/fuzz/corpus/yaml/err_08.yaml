@@ -1,0 +1,1 @@
+robot: {friction: {viscous: [-1, 0], coulomb: [0]}}

@@ -1,0 +1,2 @@
+motion:
+  - {type: bezier, points: [[0, 0]]}

@@ -1,0 +1,1 @@
+motion: {type: dwell}

@@ -1,0 +1,3 @@
+motion:
+  - {type: dwell, duration: 1}
+simulate: {rate: 1e9}

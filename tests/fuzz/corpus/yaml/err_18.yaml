@@ -1,0 +1,3 @@
+motion:
+  - {type: dwell, duration: 1}
+simulate: {rtol: 2}

@@ -1,0 +1,1 @@
+simulate: {duration: 1e300, rate: 1000}
