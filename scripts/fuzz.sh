@@ -94,21 +94,27 @@ for t in "${targets[@]}"; do
   last="$(grep -E '^#[0-9]+.* cov: [0-9]+ ft: [0-9]+' "$log" | tail -n1 || true)"
   cov="$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$last")"
   ft="$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$last")"
-  units="$(sed -n 's/.* corp: \([0-9/]*[0-9a-zA-Z]*\).*/\1/p' <<<"$last")"
+  units="$(sed -n 's/.* corp: \([0-9]*\).*/\1/p' <<<"$last")"
+  ubytes="$(sed -n 's/.* corp: [0-9]*\/\([0-9]*[a-zA-Z]*\).*/\1/p' <<<"$last")"
   if [ -z "$execs" ]; then execs="$(sed -n 's/^#\([0-9]*\).*/\1/p' <<<"$last")"; fi
   if [ -z "$rate" ]; then rate="$(sed -n 's/.*exec\/s:\{0,1\} \([0-9]*\).*/\1/p' <<<"$last")"; fi
   files="$(find "$corpus" -type f | wc -l)"
   bytes="$(du -sb "$corpus" | cut -f1)"
   mapfile -t found < <(find "$findings" -maxdepth 1 -type f \
                         \( -name 'crash-*' -o -name 'timeout-*' -o -name 'oom-*' -o -name 'leak-*' -o -name 'slow-unit-*' \) | sort)
-  line="$t: executions ${execs:-?}, exec/s ${rate:-?}, cov ${cov:-?}, ft ${ft:-?}, corpus ${units:-?} (units/bytes), ${files} files (${bytes} B) in build-fuzz/corpus/$t, peak RSS ${rss:-?} MB"
+  line="$t: executions ${execs:-?}, exec/s ${rate:-?}, cov ${cov:-?}, ft ${ft:-?}, corpus ${units:-?} units${ubytes:+ ($ubytes)}"
+  line+=" (${files} files, ${bytes} B in build-fuzz/corpus/$t)${rss:+, peak RSS $rss MB}"
   echo "   $line"
   if ((${#found[@]})); then
     status=1
     echo "   FOUND ${#found[@]} file(s):"
-    for f in "${found[@]}"; do echo "     $f"; done
-    grep -E '^==[0-9]+==ERROR|^==scarasim-fuzz== uncaught|runtime error:|^SUMMARY:|ALARM: working on the last Unit|out-of-memory|malloc\(' "$log" \
-      | sort | uniq -c | sort -rn | head -n 8 | sed 's/^/     /'
+    # What each one triggers: run it again alone (fork mode keeps the inner logs to itself).
+    for f in "${found[@]}"; do
+      what="$(cd "$findings" && "$build/tests/fuzz/$exe" -timeout=2 -rss_limit_mb=512 -malloc_limit_mb=256 "$f" 2>&1 \
+              | grep -m1 -E '^==scarasim-fuzz== uncaught|runtime error:|^==[0-9]+==ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer: (timeout|out-of-memory|fuzz target exited))|ALARM|^SUMMARY: AddressSanitizer' \
+              | sed 's/^==[0-9]*== *//' | cut -c1-160 || true)"
+      echo "     $(basename "$f"): ${what:-did not fail when run again}"
+    done
     line+="; FOUND ${#found[@]}"
   elif [ "$rc" -ne 0 ]; then
     status=1
