@@ -116,6 +116,7 @@ for t in "${targets[@]}"; do
       echo "     $(basename "$f"): ${what:-did not fail when run again}"
     done
     line+="; FOUND ${#found[@]}"
+    ((keep_going)) || echo "   (libFuzzer stops at the first finding; --keep-going goes on past it)"
   elif [ "$rc" -ne 0 ]; then
     status=1
     echo "   libFuzzer exited with $rc and saved no input; see $log"
