@@ -11,6 +11,7 @@ add_executable(scarasim_tests
   test_task_file.cpp
   test_planner.cpp
   test_time_optimal.cpp
+  test_plan_check.cpp
   test_simulation.cpp
   test_sundials_parts.cpp
   test_cli.cpp

@@ -203,8 +203,8 @@ TaskPlan plan_task(const Task& task, const RobotModel& model) {
     p.trajectory = task.in_file([&] { return plan_motion(model, p.start_q, task.motion); });
     const double rows = p.trajectory->duration() * task.simulate.rate;
     if (rows > kMaxOutputRows)
-        throw task.error("simulate.rate", "the plan lasts " + format_number(p.trajectory->duration()) + " s: at this rate " +
-                                              format_number(rows) + " rows, more than " + format_number(kMaxOutputRows));
+        throw task.error("simulate.rate", "the plan lasts " + format_significant(p.trajectory->duration()) + " s: at this rate " +
+                                              format_significant(rows) + " rows, more than " + format_number(kMaxOutputRows));
     p.rows = sample_plan(*p.trajectory, model, task.simulate.rate);
     p.report = check_plan(*p.trajectory, model);
     return p;

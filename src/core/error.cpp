@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <new>
 
 namespace scarasim {
@@ -52,6 +53,13 @@ std::string format_number(double value) {
     char buffer[32];
     auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
     return std::string(buffer, result.ptr);
+}
+
+std::string format_significant(double value, int digits) {
+    if (!std::isfinite(value)) return format_number(value);
+    char buffer[40];
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+    return buffer;
 }
 
 }  // namespace scarasim

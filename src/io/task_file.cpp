@@ -422,7 +422,7 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
                          task.line_of("simulate"));
     const double rows = task.simulate.duration.value_or(0.0) * task.simulate.rate;
     if (rows > kMaxOutputRows)
-        throw InputError("simulate.rate", "duration x rate = " + format_number(rows) + " rows is more than " +
+        throw InputError("simulate.rate", "duration x rate = " + format_significant(rows) + " rows is more than " +
                                               format_number(kMaxOutputRows), file, task.line_of("simulate.rate"));
     return task;
 }

@@ -6,6 +6,23 @@
 
 namespace scarasim {
 
+CompositeLink link2_with_payload(const RobotParameters& p) {
+    const Link& l2 = p.links[1];
+    const double mp = p.payload;
+    CompositeLink c;
+    c.mass = l2.mass + mp;
+    c.com = (l2.mass * l2.com + mp * l2.length) / c.mass;
+    c.inertia = l2.inertia + l2.mass * std::pow(l2.com - c.com, 2) + mp * std::pow(l2.length - c.com, 2);
+    return c;
+}
+
+InertiaConstants inertia_constants(const RobotParameters& p) {
+    const Link& l1 = p.links[0];
+    const CompositeLink l2 = link2_with_payload(p);
+    return {l1.inertia + l2.inertia + l1.mass * l1.com * l1.com + l2.mass * (l1.length * l1.length + l2.com * l2.com),
+            l2.mass * l1.length * l2.com, l2.inertia + l2.mass * l2.com * l2.com};
+}
+
 namespace {
 
 void require_finite(double value, const std::string& key) {
@@ -62,6 +79,14 @@ void validate(const RobotParameters& p) {
     require_positive(p.max_velocity, "robot.max_velocity");
     require_positive(p.max_acceleration, "robot.max_acceleration");
     require_positive(p.max_torque, "robot.max_torque");
+    // det M(q) = a d - d^2 - c^2 cos^2 q2 (constants of RobotModel) is smallest at q2 = 0: the arm must
+    // have inertia in every direction of motion, or qdd = M^-1 (...) does not exist.
+    const InertiaConstants k = inertia_constants(p);
+    const double det_min = k.a * k.d - k.d * k.d - k.c * k.c;
+    if (!(det_min > 1e-12 * k.a * k.d))
+        throw InputError("robot.links", "the mass matrix M(q) is singular (det M = " + format_number(det_min) +
+                                            " kg^2 m^4 at theta2 = 0): give link 1 an inertia or move its centre of mass "
+                                            "off the joint axis, and give link 2 (with the payload) inertia about joint 2");
 }
 
 namespace {
@@ -74,15 +99,11 @@ RobotParameters validated(const RobotParameters& p) {
 RobotModel::RobotModel(const RobotParameters& parameters) : p_(validated(parameters)) {
     const Link& l1 = p_.links[0];
     const Link& l2 = p_.links[1];
-    const double mp = p_.payload;
-    link2_.mass = l2.mass + mp;
-    link2_.com = (l2.mass * l2.com + mp * l2.length) / link2_.mass;
-    link2_.inertia = l2.inertia + l2.mass * std::pow(l2.com - link2_.com, 2) +
-                     mp * std::pow(l2.length - link2_.com, 2);
-    const double m2 = link2_.mass, lg2 = link2_.com, i2 = link2_.inertia;
-    a_ = l1.inertia + i2 + l1.mass * l1.com * l1.com + m2 * (l1.length * l1.length + lg2 * lg2);
-    c_ = m2 * l1.length * lg2;
-    d_ = i2 + m2 * lg2 * lg2;
+    link2_ = scarasim::link2_with_payload(p_);
+    const InertiaConstants k = inertia_constants(p_);
+    a_ = k.a;
+    c_ = k.c;
+    d_ = k.d;
     frictionless_ = p_.friction.viscous.isZero(0.0) && p_.friction.coulomb.isZero(0.0);
     gravity_free_ = p_.gravity.isZero(0.0);
     l1_l2_squared_ = l1.length * l1.length + l2.length * l2.length;

@@ -45,10 +45,11 @@ ContinuousScan::ContinuousScan(MotionAt motion, std::vector<double> breakpoints,
         const long n0 = base_intervals(a, b);
         const size_t begin = states_.size();
         for (long k = 0; k <= n0; ++k) {
-            const double t = k == n0 ? b : a + (b - a) * static_cast<double>(k) / static_cast<double>(n0);
-            // The state at a breakpoint is the same for the piece that ends there and the one that starts.
-            if (k == 0 && begin > 0 && states_.back().t == t) states_.push_back(states_.back());
-            else states_.push_back(motion_(t));
+            // The ends one ulp inside: the motion's own formulas decide which side a breakpoint itself
+            // belongs to, and each piece needs its own one-sided value there.
+            const double t = k == 0 ? std::nextafter(a, b) : k == n0 ? std::nextafter(b, a)
+                                    : a + (b - a) * static_cast<double>(k) / static_cast<double>(n0);
+            states_.push_back(motion_(b > a ? t : a));
         }
         budget -= n0 + 1;
         // Halve every interval in which a joint moves too far (or the tip leaves the reach), round by round.
@@ -253,37 +254,67 @@ std::optional<Excursion> ContinuousScan::above(const Quantity& f, double level) 
     return e;
 }
 
+void ContinuousScan::gauss_points() const {
+    if (!gauss_.empty()) return;
+    const double node = std::sqrt(0.6);
+    for (const Piece& p : pieces_)
+        for (size_t k = p.begin; k + 1 < p.end; ++k) {
+            const double a = states_[k].t, b = states_[k + 1].t, mid = 0.5 * (a + b), half = 0.5 * (b - a);
+            for (double x : {-node, 0.0, node}) gauss_.push_back(motion_(mid + half * x));
+        }
+}
+
 double ContinuousScan::integral(const Quantity& f) const {
-    // Simpson's rule for uneven spacing on pairs of grid intervals (exact for quadratics); an odd last
-    // interval by the parabola through the last three points. Where f is NaN it counts as 0.
-    auto value = [&](size_t i) {
-        const double v = f(states_[i]);
+    gauss_points();
+    const double weights[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    double sum = 0.0;
+    size_t g = 0;
+    for (const Piece& p : pieces_)
+        for (size_t k = p.begin; k + 1 < p.end; ++k) {
+            const double half = 0.5 * (states_[k + 1].t - states_[k].t);
+            for (int i = 0; i < 3; ++i, ++g) {
+                const double v = f(gauss_[g]);
+                if (!std::isnan(v)) sum += weights[i] * half * v;
+            }
+        }
+    return sum;
+}
+
+double ContinuousScan::integral_of_magnitude(const Quantity& g) const {
+    // Where g changes sign inside a grid interval, |g| has a kink that a Gauss rule across it integrates
+    // poorly: split the interval at the zero (by bisection) and integrate each side on its own.
+    gauss_points();
+    const double node = std::sqrt(0.6);
+    const double weights[3] = {5.0 / 9.0, 8.0 / 9.0, 5.0 / 9.0};
+    auto value = [&](const MotionState& s) {
+        const double v = g(s);
         return std::isnan(v) ? 0.0 : v;
     };
+    auto gauss = [&](double a, double b) {
+        const double mid = 0.5 * (a + b), half = 0.5 * (b - a);
+        double sum = 0.0;
+        for (int i = 0; i < 3; ++i) sum += weights[i] * half * std::abs(value(motion_(mid + half * (i - 1) * node)));
+        return sum;
+    };
     double sum = 0.0;
-    for (const Piece& p : pieces_) {
-        const size_t n = p.end - p.begin;  // points
-        if (n < 2) continue;
-        if (n == 2) {
-            sum += 0.5 * (states_[p.begin + 1].t - states_[p.begin].t) * (value(p.begin) + value(p.begin + 1));
-            continue;
+    size_t n = 0;
+    for (const Piece& p : pieces_)
+        for (size_t k = p.begin; k + 1 < p.end; ++k, n += 3) {
+            const double a = states_[k].t, b = states_[k + 1].t;
+            const double ga = value(states_[k]), gb = value(states_[k + 1]);
+            if ((ga > 0.0 && gb < 0.0) || (ga < 0.0 && gb > 0.0)) {
+                double lo = a, hi = b;  // g(lo) has the sign of ga
+                for (int i = 0; i < kBisections; ++i) {
+                    const double mid = 0.5 * (lo + hi);
+                    if (mid == lo || mid == hi) break;
+                    ((value(motion_(mid)) > 0.0) == (ga > 0.0) ? lo : hi) = mid;
+                }
+                sum += gauss(a, lo) + gauss(lo, b);
+                continue;
+            }
+            const double half = 0.5 * (b - a);
+            for (int i = 0; i < 3; ++i) sum += weights[i] * half * std::abs(value(gauss_[n + static_cast<size_t>(i)]));
         }
-        // The integral over [x0, x2] (or only over [x1, x2] when `last_only`) of the parabola through three points.
-        auto parabola = [&](size_t i, bool last_only) {
-            const double x0 = states_[i].t, x1 = states_[i + 1].t, x2 = states_[i + 2].t;
-            const double y0 = value(i), y1 = value(i + 1), y2 = value(i + 2);
-            const double h0 = x1 - x0, h1 = x2 - x1;
-            if (!(h0 > 0.0) || !(h1 > 0.0)) return 0.5 * (h0 * (y0 + y1) * !last_only + h1 * (y1 + y2));
-            if (!last_only)
-                return (h0 + h1) / 6.0 * ((2.0 - h1 / h0) * y0 + (h0 + h1) * (h0 + h1) / (h0 * h1) * y1 + (2.0 - h0 / h1) * y2);
-            // Over the second interval alone: integrate the Lagrange form from x1 to x2.
-            return h1 / 6.0 * (-h1 * h1 / (h0 * (h0 + h1)) * y0 + (3.0 + h1 / h0) * y1 +
-                               (3.0 * h0 + 2.0 * h1) / (h0 + h1) * y2);
-        };
-        size_t i = p.begin;
-        for (; i + 2 < p.end; i += 2) sum += parabola(i, false);
-        if (i + 1 < p.end) sum += parabola(i - 1, true);
-    }
     return sum;
 }
 

@@ -78,7 +78,7 @@ std::vector<Path> tip_paths(const MotionSpec& m, size_t index, const Vec2& tip) 
                                                           " is the centre of the circle: its radius would be 0; a circle "
                                                           "runs through the tip");
                 if (m.radius > 0.0 && std::abs(r - m.radius) > 1e-9 * std::max(1.0, m.radius))
-                    throw InputError(key + ".radius", "the tip " + point_text(tip) + " is " + format_number(r) +
+                    throw InputError(key + ".radius", "the tip " + point_text(tip) + " is " + format_significant(r) +
                                                           " m from the centre, not " + format_number(m.radius) +
                                                           " m: move it onto the circle first, e.g. to " +
                                                           point_text(*m.center + Vec2(m.radius, 0.0)));

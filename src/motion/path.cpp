@@ -135,8 +135,8 @@ Path Path::arc(const Vec2& center, const Vec2& from, const Vec2& to, bool clockw
     const double r = (from - center).norm(), r_to = (to - center).norm();
     if (!(r > 0.0)) throw std::invalid_argument("the arc's start point is its centre");
     if (std::abs(r_to - r) > 1e-9 * std::max(r, 1.0))
-        throw std::invalid_argument("the target is " + format_number(r_to) + " m from the centre but the start is " +
-                                    format_number(r) + " m: not on one circle");
+        throw std::invalid_argument("the target is " + format_significant(r_to) + " m from the centre but the start is " +
+                                    format_significant(r) + " m: not on one circle");
     const double phi0 = std::atan2(from.y() - center.y(), from.x() - center.x());
     const double phi1 = std::atan2(to.y() - center.y(), to.x() - center.x());
     double sweep = phi1 - phi0;

@@ -129,7 +129,7 @@ struct SegmentJudge {
             m.peak_tau[j] = std::max(m.peak_tau[j], peak([j](const MotionState& s) { return std::abs(s.tau[j]); }));
             m.peak_power[j] = std::max(m.peak_power[j], peak([j](const MotionState& s) { return std::abs(s.tau[j] * s.qd[j]); }));
             m.rms_tau[j] += scan.integral(where_solvable([j](const MotionState& s) { return s.tau[j] * s.tau[j]; }));
-            m.energy[j] += scan.integral(where_solvable([j](const MotionState& s) { return std::abs(s.tau[j] * s.qd[j]); }));
+            m.energy[j] += scan.integral_of_magnitude(where_solvable([j](const MotionState& s) { return s.tau[j] * s.qd[j]; }));
         }
         const Extremum det = scan.minimum(where_solvable([this](const MotionState& s) {
             return std::abs(jacobian_determinant(model, s.q));

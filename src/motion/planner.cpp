@@ -101,16 +101,16 @@ ScalarLimits path_scalar_limits(const MotionSpec& m) {
 std::string unreachable_target(const RobotModel& model, const Vec2& p, const IkSolution& ik) {
     const std::string point = "point " + point_text(p);
     if (ik.status == IkStatus::beyond_reach)
-        return point + " is outside the workspace (reach " + format_number(model.reach()) + " m)";
+        return point + " is outside the workspace (reach " + format_significant(model.reach()) + " m)";
     if (ik.status == IkStatus::inside_inner_hole)
-        return point + " is inside the inner hole of the workspace (radius " + format_number(model.inner_radius()) + " m)";
+        return point + " is inside the inner hole of the workspace (radius " + format_significant(model.inner_radius()) + " m)";
     const IkSolution alternative = inverse_kinematics(model, p, other(ik.elbow));
     return point + " cannot be reached " + to_string(ik.elbow) + ": " + ik.describe() +
            (alternative.ok() ? std::string("; it can be reached ") + to_string(alternative.elbow) : std::string());
 }
 
 std::string angles_text(const Vec2& q) {
-    return "(" + format_number(rad_to_deg(q[0])) + ", " + format_number(rad_to_deg(q[1])) + ") deg";
+    return "(" + format_significant(rad_to_deg(q[0])) + ", " + format_significant(rad_to_deg(q[1])) + ") deg";
 }
 
 }  // namespace
@@ -183,7 +183,7 @@ Trajectory plan_motion(const RobotModel& model, const Vec2& start_q, const std::
     for (const Segment& s : segments)
         if (!(s.duration() <= kLongestSegment))
             throw TaskFailure(motion_key(static_cast<size_t>(s.index)),
-                              "this move would last " + format_number(s.duration()) + " s under its limits, more than " +
+                              "this move would last " + format_significant(s.duration()) + " s under its limits, more than " +
                                   format_number(kLongestSegment) + " s: check its speed and accel or the robot's limits");
     return Trajectory(model, start_q, std::move(segments));
 }

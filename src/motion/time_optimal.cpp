@@ -260,7 +260,7 @@ void TimeOptimalProfile::solve(const RobotModel& model, const JointPath& path, c
     const double x_end = options.v1 * options.v1, x_start = options.v0 * options.v0;
     k[n - 1] = {x_end, x_end};
     if (own[n - 1].empty() || x_end > own[n - 1].hi * (1 + 1e-12) || x_end < own[n - 1].lo)
-        throw TaskFailure("time-optimal profile: the end speed violates the limits at the end of the path [" + format_number(own[n - 1].lo) + ", " + format_number(own[n - 1].hi) + "]");
+        throw TaskFailure("time-optimal profile: the end speed violates the limits at the end of the path [" + format_significant(own[n - 1].lo) + ", " + format_significant(own[n - 1].hi) + "]");
     // Each interval holds the limits at both of its ends with its one u (first-order interpolation in
     // the paper's terms), so that between grid points they are exceeded by O(delta^2) only.
     auto interval_constraints = [&](size_t i) {
@@ -276,7 +276,7 @@ void TimeOptimalProfile::solve(const RobotModel& model, const JointPath& path, c
         pc.add(-2.0 * delta, -1.0, -k[i + 1].lo);  // x + 2 delta u >= K_{i+1}.lo
         k[i] = feasible_x(pc);
         if (k[i].empty())
-            throw TaskFailure("time-optimal profile: no motion satisfies the limits at s = " + format_number(s_[i]) +
+            throw TaskFailure("time-optimal profile: no motion satisfies the limits at s = " + format_significant(s_[i]) +
                               " (are the torque limits too low to hold the arm?)");
     }
     if (x_start > k[0].hi * (1 + 1e-9) || x_start < k[0].lo * (1 - 1e-9))
@@ -303,7 +303,7 @@ void TimeOptimalProfile::solve(const RobotModel& model, const JointPath& path, c
         // (e.g. a velocity limit so small that its square underflows): the arm would never get there.
         if (!(v_sum > 0.0) || !std::isfinite(2.0 * delta / v_sum))
             throw TaskFailure("time-optimal profile: the limits allow no motion along the path at s = " +
-                              format_number(s_[i]) + " (the largest path speed there is 0); check robot.max_velocity, "
+                              format_significant(s_[i]) + " (the largest path speed there is 0); check robot.max_velocity, "
                               "max_acceleration and max_torque");
         t_[i + 1] = t_[i] + 2.0 * delta / v_sum;
     }

@@ -65,7 +65,10 @@ ErrorOutcome outcome_of(const std::exception_ptr& error);
 /// "file:line: key: message", leaving out the parts that are unknown ("" or line 0).
 std::string located_message(const std::string& file, int line, const std::string& key, const std::string& message);
 
-/// Formats a double for messages: shortest form that reads back to the same value.
+/// Formats a double for messages: shortest form that reads back to the same value (for what the user
+/// wrote).
 std::string format_number(double value);
+/// A computed value for messages, to `digits` significant digits: "0.05" rather than "0.04999999999999999".
+std::string format_significant(double value, int digits = 6);
 
 }  // namespace scarasim

@@ -41,7 +41,8 @@ struct RobotParameters {
 
 /// Throws InputError naming the field ("robot.links[1].mass", ...) when a parameter is not
 /// finite, a length or mass <= 0, a centre of mass outside [0, L], an inertia < 0, a lower limit
-/// >= its upper limit, or a velocity/acceleration/torque limit <= 0.
+/// >= its upper limit, a velocity/acceleration/torque limit <= 0, or when the mass matrix is singular
+/// (det M(q) <= 1e-12 a d at theta2 = 0: no inertia in some direction of motion).
 void validate(const RobotParameters& parameters);
 
 /// Link 2 with the payload merged in as a point mass at the tip (the composite rigid body).
@@ -50,6 +51,15 @@ struct CompositeLink {
     double com;      ///< (m2 lg2 + mp L2) / (m2 + mp) [m]
     double inertia;  ///< I2 + m2 (lg2 - com)^2 + mp (L2 - com)^2, about the composite centre [kg m^2]
 };
+
+/// Link 2 of `parameters` with its payload.
+CompositeLink link2_with_payload(const RobotParameters& parameters);
+
+/// The constants of M(q) = [[a + 2 c cos q2, d + c cos q2], [d + c cos q2, d]] [kg m^2].
+struct InertiaConstants {
+    double a, c, d;
+};
+InertiaConstants inertia_constants(const RobotParameters& parameters);
 
 /// The validated, immutable robot (model in the Model/Data sense). The constants of the dynamics
 /// are computed once here:

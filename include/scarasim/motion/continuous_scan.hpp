@@ -62,12 +62,15 @@ public:
     Extremum minimum(const Quantity& f) const;
     /// Where f > level, if anywhere.
     std::optional<Excursion> above(const Quantity& f, double level) const;
-    /// The integral of f over the span, f taken as 0 where it is NaN (Simpson's rule on the grid, which
-    /// is fine enough that this is exact to ~1e-9).
+    /// The integral of f over the span, f taken as 0 where it is NaN (3-point Gauss–Legendre on each
+    /// grid interval: exact for polynomials of degree 5, so to ~1e-10 on this grid).
     double integral(const Quantity& f) const;
 
-    /// The states of the grid, in time order (pieces one after the other; a breakpoint appears at the
-    /// end of one piece and the start of the next).
+    /// The integral of |g| over the span, split where g changes sign (so its kinks are integrated exactly).
+    double integral_of_magnitude(const Quantity& g) const;
+
+    /// The states of the grid, in time order (pieces one after the other; a piece starts and ends one
+    /// ulp inside its breakpoints, so each has its own one-sided state there).
     const std::vector<MotionState>& grid() const { return states_; }
 
 private:
@@ -78,10 +81,12 @@ private:
                     std::vector<std::pair<size_t, size_t>>& brackets) const;
     double refine_maximum(const Quantity& f, double a, double b, double fa_hint, double& t_best) const;
     double crossing(const Quantity& f, double level, double below, double over) const;
+    void gauss_points() const;
 
     MotionAt motion_;
     std::vector<MotionState> states_;
     std::vector<Piece> pieces_;
+    mutable std::vector<MotionState> gauss_;  ///< 3 per grid interval, made on the first integral
 };
 
 }  // namespace scarasim
