@@ -63,6 +63,7 @@ add_library(scarasim_lib STATIC
   src/sim/controller.cpp
   src/sim/simulation.cpp
   src/io/task.cpp
+  src/io/input_file.cpp
   src/io/config_tree.cpp
   src/io/task_file.cpp
   src/io/output_files.cpp

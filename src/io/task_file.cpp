@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "scarasim/core/error.hpp"
+#include "scarasim/io/input_file.hpp"
 #include "scarasim/model/presets.hpp"
 
 namespace scarasim {
@@ -424,24 +425,21 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
 }
 
 Task parse_task(const std::string& text, const std::string& file, TaskFormat format) {
+    // The readers' own errors name keys as the file writes them; the task's, by the YAML layout.
+    const ConfigNode root = format == TaskFormat::yaml ? parse_yaml(text, file) : parse_ini(text, file);
     try {
-        const ConfigNode root = format == TaskFormat::yaml ? parse_yaml(text, file) : parse_ini(text, file);
         Task task = task_from_tree(root, file);
         task.format = format;
         return task;
     } catch (const InputError& e) {
         if (format == TaskFormat::yaml) throw;
-        throw InputError(ini_key_of(e.key()), e.message(), e.file(), e.line());
+        throw InputError(ini_key_of(e.key(), root), e.message(), e.file(), e.line());
     }
 }
 
 Task load_task(const std::string& path) {
     const TaskFormat format = task_format_of(path);
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError("", "cannot open the task file", path);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_task(text.str(), path, format);
+    return parse_task(read_input_file(path, "task file", kMaxTaskFileBytes), path, format);
 }
 
 }  // namespace scarasim
