@@ -3,10 +3,15 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <deque>
+#include <limits>
+#include <optional>
+#include <string_view>
 #include <sstream>
 #include <stdexcept>
 
 #include "scarasim/core/error.hpp"
+#include "scarasim/io/input_file.hpp"
 
 namespace scarasim {
 
@@ -73,9 +78,25 @@ void JsonWriter::prefix(const std::string& key) {
     if (!key.empty()) out_ << quoted(key) << ": ";
 }
 
+// JSON text is UTF-8: bytes that are not (a Latin-1 task file's name or value in a message, say)
+// become U+FFFD, one for each byte; control characters are escaped.
 std::string JsonWriter::quoted(const std::string& s) {
     std::string out = "\"";
-    for (unsigned char c : s) {
+    out.reserve(s.size() + 2);
+    for (size_t i = 0; i < s.size();) {
+        const unsigned char c = static_cast<unsigned char>(s[i]);
+        if (c >= 0x80) {
+            const size_t n = utf8_sequence_length(s, i);
+            if (n == 0) {
+                out += "\xEF\xBF\xBD";  // U+FFFD REPLACEMENT CHARACTER
+                ++i;
+            } else {
+                out.append(s, i, n);
+                i += n;
+            }
+            continue;
+        }
+        ++i;
         switch (c) {
             case '"': out += "\\\""; break;
             case '\\': out += "\\\\"; break;
@@ -169,51 +190,102 @@ JsonWriter& JsonWriter::numbers(const std::string& key, const std::vector<double
     return *this;
 }
 
-CsvTable read_csv(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError("", "cannot open the CSV file", path);
-    std::ostringstream text;
-    text << in.rdbuf();
-    return parse_csv(text.str(), path);
+const std::string* CsvTable::text_of(size_t row, size_t column) const {
+    const auto it = text.find({row, column});
+    return it == text.end() ? nullptr : &it->second;
 }
 
+CsvTable read_csv(const std::string& path) { return parse_csv(read_input_file(path, "CSV file", kMaxCsvFileBytes), path); }
+
+namespace {
+
+// A cell's number if the whole cell is one: what from_chars reads (decimal, inf, nan), with an optional '+'.
+std::optional<double> csv_number(std::string_view cell) {
+    if (cell.size() > 1 && cell[0] == '+' && cell[1] != '-' && cell[1] != '+') cell.remove_prefix(1);
+    if (cell.empty()) return std::nullopt;
+    double v = 0.0;
+    const auto r = std::from_chars(cell.data(), cell.data() + cell.size(), v);
+    if (r.ec != std::errc() || r.ptr != cell.data() + cell.size()) return std::nullopt;
+    return v;
+}
+
+}  // namespace
+
 CsvTable parse_csv(const std::string& text, const std::string& path) {
-    std::istringstream in(text);
     CsvTable table;
-    std::string line;
-    int number = 0;
-    auto split = [](const std::string& s) {
-        std::vector<std::string> cells;
-        std::stringstream ss(s);
-        std::string cell;
-        while (std::getline(ss, cell, ',')) cells.push_back(cell);
-        if (!s.empty() && s.back() == ',') cells.emplace_back();
-        return cells;
-    };
-    while (std::getline(in, line)) {
-        ++number;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        if (number == 1) {
-            table.columns = split(line);
-            if (table.columns.empty()) throw InputError("", "empty header line", path, 1);
+    const size_t n = text.size();
+    size_t i = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+    int line = 1;
+    bool header = true;
+    std::deque<std::string> quoted;  // quoted cells of the current record (a deque: the views stay valid)
+    std::vector<std::string_view> cells;
+    auto at_line_end = [&](size_t k) { return k >= n || text[k] == '\n' || (text[k] == '\r' && (k + 1 >= n || text[k + 1] == '\n')); };
+    while (i < n) {
+        const int record_line = line;
+        if (at_line_end(i)) {  // a blank line
+            i += text[i] == '\r' ? 2 : 1;
+            ++line;
             continue;
         }
-        if (line.empty()) continue;
-        const auto cells = split(line);
+        cells.clear();
+        quoted.clear();
+        while (true) {
+            if (i < n && text[i] == '"') {
+                std::string cell;
+                for (++i;; ++i) {
+                    if (i >= n) throw InputError("", "a quoted cell is not closed", path, record_line);
+                    if (text[i] == '"') {
+                        if (i + 1 < n && text[i + 1] == '"') {
+                            cell += '"';
+                            ++i;
+                            continue;
+                        }
+                        ++i;
+                        break;
+                    }
+                    if (text[i] == '\n') ++line;
+                    cell += text[i];
+                }
+                if (i < n && text[i] != ',' && !at_line_end(i))
+                    throw InputError("", "text after the closing quote of a cell", path, line);
+                quoted.push_back(std::move(cell));
+                cells.emplace_back(quoted.back());
+            } else {
+                const size_t start = i;
+                while (i < n && text[i] != ',' && !at_line_end(i)) ++i;
+                cells.emplace_back(text.data() + start, i - start);
+            }
+            if (i < n && text[i] == ',') {
+                ++i;
+                continue;
+            }
+            if (i < n && text[i] == '\r') ++i;
+            if (i < n && text[i] == '\n') ++i;
+            ++line;
+            break;
+        }
+        if (header) {
+            for (const auto& c : cells) table.columns.emplace_back(c);
+            header = false;
+            continue;
+        }
         if (cells.size() != table.columns.size())
             throw InputError("", "row has " + std::to_string(cells.size()) + " values, the header " +
-                                     std::to_string(table.columns.size()), path, number);
-        std::vector<double> row;
-        for (size_t i = 0; i < cells.size(); ++i) {
-            double v = 0.0;
-            const auto r = std::from_chars(cells[i].data(), cells[i].data() + cells[i].size(), v);
-            if (r.ec != std::errc() || r.ptr != cells[i].data() + cells[i].size())
-                throw InputError(table.columns[i], "'" + cells[i] + "' is not a number", path, number);
-            row.push_back(v);
+                                     std::to_string(table.columns.size()), path, record_line);
+        std::vector<double> row(cells.size());
+        const size_t r = table.rows.size();
+        for (size_t c = 0; c < cells.size(); ++c) {
+            if (const auto v = csv_number(cells[c])) {
+                row[c] = *v;
+            } else {
+                row[c] = std::numeric_limits<double>::quiet_NaN();
+                table.text.emplace(std::make_pair(r, c), std::string(cells[c]));
+            }
         }
         table.rows.push_back(std::move(row));
+        table.lines.push_back(record_line);
     }
-    if (number == 0) throw InputError("", "the CSV file is empty", path);
+    if (header) throw InputError("", "the CSV file is empty", path);
     return table;
 }
 

@@ -4,7 +4,9 @@
 
 #include <fstream>
 #include <initializer_list>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace scarasim {
@@ -69,12 +71,21 @@ private:
     int depth_ = 0;
 };
 
+/// A CSV file read back: the header, and each row's cells as numbers, except the cells that are not
+/// numbers (text such as batch.csv's status, and empty cells), which are kept as text.
 struct CsvTable {
     std::vector<std::string> columns;
-    std::vector<std::vector<double>> rows;
+    std::vector<std::vector<double>> rows;  ///< each cell's number (from_chars: decimal, inf, nan); NaN for text
+    std::vector<int> lines;                 ///< the file's line of each row
+    std::map<std::pair<size_t, size_t>, std::string> text;  ///< the cells that are not numbers, by (row, column)
+
+    /// The text of cell (row, column) if it is not a number (an empty cell is the text ""), else nullptr.
+    const std::string* text_of(size_t row, size_t column) const;
 };
 
-/// Reads a numeric CSV with a header line; throws InputError naming file and line on bad content.
+/// Reads a CSV file with a header line (RFC 4180: quoted cells with "" for a quote, LF or CRLF, an
+/// optional UTF-8 byte order mark) through read_input_file (regular files only, at most
+/// kMaxCsvFileBytes); throws InputError naming file and line on bad content.
 CsvTable read_csv(const std::string& path);
 /// The same from text already in memory; `path` names it in messages.
 CsvTable parse_csv(const std::string& text, const std::string& path);
