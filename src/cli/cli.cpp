@@ -1,11 +1,15 @@
 #include "cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <functional>
 #include <ostream>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/core/error.hpp"
@@ -158,32 +162,167 @@ int command_compare(const std::string& a, const std::string& b, double rtol, dou
     return r.equal ? 0 : 1;
 }
 
+// ---------------------------------------------------------------- arguments
+
+// A usage error: printed as "scarasim: error: <what>", exit code 2 (it is an InputError without file).
+InputError usage(const std::string& message) { return InputError("", message); }
+
+// Optimal string alignment distance (Levenshtein with transpositions): "rnu" is 1 from "run".
+size_t edit_distance(const std::string& a, const std::string& b) {
+    std::vector<std::vector<size_t>> d(a.size() + 1, std::vector<size_t>(b.size() + 1));
+    for (size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+    for (size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+    for (size_t i = 1; i <= a.size(); ++i)
+        for (size_t j = 1; j <= b.size(); ++j) {
+            const size_t cost = a[i - 1] == b[j - 1] ? 0 : 1;
+            d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+            if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+        }
+    return d[a.size()][b.size()];
+}
+
+// "; did you mean 'run'?" for the closest of `known` (at most 2 edits, fewer than the word has), else
+// "; expected one of: ...".
+std::string suggestion(const std::string& word, const std::vector<std::string>& known) {
+    std::string best;
+    size_t best_distance = 3;
+    for (const std::string& k : known) {
+        const size_t d = edit_distance(word, k);
+        if (d < best_distance && d < std::max<size_t>(word.size(), 2)) best = k, best_distance = d;
+    }
+    if (!best.empty()) return "; did you mean '" + best + "'?";
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    return "; expected one of: " + list;
+}
+
+// A number given on the command line, parsed strictly: the whole text is one finite decimal number
+// (std::from_chars; an optional '+'), so "0x10", "inf", "nan", "1e999", "1,5", " 1" and "" are refused.
+double strict_number(const std::string& what, const std::string& text, const std::string& expected) {
+    std::string_view s(text);
+    if (s.size() > 1 && s[0] == '+' && s[1] != '-' && s[1] != '+') s.remove_prefix(1);
+    double value = 0.0;
+    const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+    if (s.empty() || ec != std::errc() || end != s.data() + s.size() || !std::isfinite(value))
+        throw usage(what + ": '" + text + "' is not " + expected);
+    return value;
+}
+
+long strict_integer(const std::string& what, const std::string& text, long lo, long hi) {
+    long value = 0;
+    const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+    if (text.empty() || ec != std::errc() || end != text.data() + text.size() || value < lo || value > hi)
+        throw usage(what + ": '" + text + "' is not a whole number from " + std::to_string(lo) + " to " + std::to_string(hi));
+    return value;
+}
+
+// Joint angles beyond this are not joint angles (and q1 + q2 of two such overflows): fk refuses them.
+constexpr double kMaxAngleDeg = 1e6;
+
+Vec2 fk_angles(const std::vector<std::string>& args, bool radians) {
+    const char* names[2] = {"fk Q1", "fk Q2"};
+    Vec2 q;
+    for (int k = 0; k < 2; ++k) {
+        const std::string unit = radians ? "radians" : "degrees";
+        q[k] = strict_number(names[k], args[static_cast<size_t>(k)], "a number of " + unit + " (a finite decimal number such as -90 or 12.5)");
+        const double deg = radians ? q[k] * 180.0 / M_PI : q[k];
+        if (!(std::abs(deg) <= kMaxAngleDeg))
+            throw usage(std::string(names[k]) + ": " + format_number(q[k]) + " " + unit +
+                        " is not a plausible joint angle (|q| <= 1e6 deg)");
+    }
+    return q;
+}
+
+Vec2 ik_point(const std::vector<std::string>& args) {
+    return Vec2(strict_number("ik X", args[0], "a coordinate in metres (a finite decimal number)"),
+                strict_number("ik Y", args[1], "a coordinate in metres (a finite decimal number)"));
+}
+
+// The names of a command's options, for "did you mean": --long names only (one letter is no hint).
+std::vector<std::string> option_names(const CLI::App& command) {
+    std::vector<std::string> names;
+    for (const CLI::Option* o : command.get_options()) {
+        for (const std::string& l : o->get_lnames()) names.push_back("--" + l);
+        for (const std::string& s : o->get_snames()) names.push_back("-" + s);
+    }
+    return names;
+}
+
+// What CLI11 left over (allow_extras): an unknown option or a surplus argument is a usage error.
+void refuse_leftovers(const CLI::App& command) {
+    std::vector<std::string> left = command.remaining();
+    left.erase(std::remove(left.begin(), left.end(), "--"), left.end());  // the end of the options
+    if (left.empty()) return;
+    const std::string& first = left.front();
+    const std::string name = command.get_name();
+    if (first.size() > 1 && first[0] == '-') {
+        if (name == "fk" || name == "ik")
+            if (first.find_first_of("0123456789.") == 1 || first == "-inf" || first == "-nan")
+                throw usage(name + ": '" + first + "' is not a finite decimal number");
+        const std::string option = first.substr(0, first.find('='));
+        std::vector<std::string> known;
+        for (const std::string& o : option_names(command))
+            if (o.size() > 2) known.push_back(o);
+        if (known.empty()) throw usage(name + ": unknown option '" + option + "'; " + name + " takes no options");
+        throw usage(name + ": unknown option '" + option + "'" + suggestion(option, known));
+    }
+    throw usage(name + ": unexpected argument '" + first + "'");
+}
+
+// An option's value that starts with '-' is an option given where a value belongs (`run t.yaml -o -q`
+// must not make a folder "-q"); `dash_is_stdout`: "-" alone is standard output there.
+void require_value(const CLI::App& command, const std::string& option, const std::string& value, bool dash_is_stdout = false) {
+    if (command.count(option) == 0) return;
+    if (value.empty()) throw usage(command.get_name() + ": " + option + " needs a value, got an empty one");
+    if (value[0] == '-' && !(dash_is_stdout && value == "-"))
+        throw usage(command.get_name() + ": " + option + " needs a value, got '" + value +
+                    "' (an option?); a file or folder whose name starts with '-' can be written ./" + value);
+}
+
+const std::vector<std::string> kCommands = {"run", "check", "fk", "ik", "envelope", "batch", "compare", "presets"};
+
+// CLI11's own parse errors, worded for "scarasim: error: ...".
+std::string parse_error_message(const CLI::ParseError& e, const std::vector<std::string>& args) {
+    std::string what = e.what();
+    const std::string command = !args.empty() && std::find(kCommands.begin(), kCommands.end(), args[0]) != kCommands.end()
+                                    ? args[0] : std::string();
+    if (what == "A subcommand is required") {
+        std::string list;
+        for (const auto& c : kCommands) list += (list.empty() ? "" : ", ") + c;
+        return "a command is required: one of " + list + " (see scarasim --help)";
+    }
+    return (command.empty() ? "" : command + ": ") + what + " (see scarasim " + (command.empty() ? "" : command + " ") + "--help)";
+}
+
 }  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
     CLI::App app{"scarasim: simulator of the planar two-link arm of the ABB IRB 910SC SCARA", "scarasim"};
     app.set_version_flag("--version", std::string("scarasim ") + kVersion);
     app.require_subcommand(1);
+    app.allow_extras();  // inherited by the commands: what is left over is refused below, with a hint
     std::function<int()> action;
 
     RobotChoice fk_robot;
-    std::vector<double> fk_angles;
+    std::vector<std::string> fk_args;
     bool fk_radians = false;
     auto* fk = app.add_subcommand("fk", "forward kinematics: tip and elbow position of joint angles");
-    fk->add_option("Q1 Q2", fk_angles, "joint angles (deg unless --rad)")->expected(2)->required();
+    fk->add_option("Q1 Q2", fk_args, "joint angles (deg unless --rad; |q| <= 1e6 deg)")->expected(2)->required();
     fk->add_flag("--rad", fk_radians, "angles are in radians");
     fk_robot.add_to(*fk);
-    fk->callback([&] { action = [&] { return command_fk(fk_robot, Vec2(fk_angles[0], fk_angles[1]), fk_radians, out); }; });
+    fk->callback([&] {
+        action = [&] { return command_fk(fk_robot, fk_angles(fk_args, fk_radians), fk_radians, out); };
+    });
 
     RobotChoice ik_robot;
-    std::vector<double> ik_point;
+    std::vector<std::string> ik_args;
     std::string ik_elbow = "both";
     auto* ik = app.add_subcommand("ik", "inverse kinematics: joint angles of a tip position, both elbows");
-    ik->add_option("X Y", ik_point, "tip position [m]")->expected(2)->required();
+    ik->add_option("X Y", ik_args, "tip position [m]")->expected(2)->required();
     ik->add_option("--elbow", ik_elbow, "righty (theta2 >= 0), lefty (theta2 <= 0) or both")
         ->check(CLI::IsMember({"righty", "lefty", "both"}));
     ik_robot.add_to(*ik);
-    ik->callback([&] { action = [&] { return command_ik(ik_robot, Vec2(ik_point[0], ik_point[1]), ik_elbow, out); }; });
+    ik->callback([&] { action = [&] { return command_ik(ik_robot, ik_point(ik_args), ik_elbow, out); }; });
 
     std::string run_file;
     RunOptions run_options;
@@ -225,13 +364,23 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     bool batch_plots = false;
     auto* batch = app.add_subcommand("batch", "run many tasks, in parallel, into one sub-folder each, with batch.csv");
     batch->add_option("TASK", batch_files, "task files")->required();
-    batch->add_option("-j,--jobs", batch_options.jobs, "tasks at once (default 1)")->check(CLI::Range(1, 256));
+    std::string batch_jobs;
+    batch->add_option("-j,--jobs", batch_jobs, "tasks at once, 1 to 256 (default 1)");
     batch->add_option("-o,--output", batch_options.output_dir, "output folder (default out)");
     batch->add_option("--shard", shard, "i/N: run only the i-th of N interleaved shares of the tasks (1 <= i <= N)");
     batch->add_flag("--plots", batch_plots, "write the PNGs of every task too");
     batch->callback([&] {
         action = [&] {
-            if (!shard.empty()) parse_shard(shard, batch_options);
+            if (!batch_jobs.empty()) batch_options.jobs = static_cast<int>(strict_integer("batch -j", batch_jobs, 1, 256));
+            if (batch->count("--shard")) {
+                const size_t slash = shard.find('/');
+                const auto digits = [](const std::string& t) {
+                    return !t.empty() && t.size() <= 9 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+                };
+                if (slash == std::string::npos || !digits(shard.substr(0, slash)) || !digits(shard.substr(slash + 1)))
+                    throw InputError("--shard", "'" + shard + "' is not i/N with 1 <= i <= N (e.g. 3/8)");
+                parse_shard(shard, batch_options);
+            }
             batch_options.plots = batch_plots;
             batch_options.progress = isatty(2) != 0;
             return run_batch(batch_files, batch_options, out, err);
@@ -239,23 +388,68 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     });
 
     std::vector<std::string> compare_files;
-    double compare_rtol = 1e-9, compare_atol = 1e-12;
+    std::string compare_rtol = "1e-9", compare_atol = "1e-12";
     auto* compare = app.add_subcommand("compare", "compare two CSV files numerically (exit 1 when they differ)");
     compare->add_option("A B", compare_files, "the two CSV files")->expected(2)->required();
     compare->add_option("--rtol", compare_rtol, "relative tolerance (default 1e-9)");
     compare->add_option("--atol", compare_atol, "absolute tolerance (default 1e-12)");
     compare->callback([&] {
-        action = [&] { return command_compare(compare_files[0], compare_files[1], compare_rtol, compare_atol, out, err); };
+        action = [&] {
+            const char* expected = "a tolerance (a finite decimal number >= 0)";
+            const double rtol = strict_number("compare --rtol", compare_rtol, expected);
+            const double atol = strict_number("compare --atol", compare_atol, expected);
+            return command_compare(compare_files[0], compare_files[1], rtol, atol, out, err);
+        };
     });
 
     auto* list = app.add_subcommand("presets", "list the robot presets and their parameters");
     list->callback([&] { action = [&] { return command_presets(out); }; });
 
+    // Arguments: the command first (an unknown one gets a "did you mean"), numbers parsed strictly by
+    // the commands themselves, option values checked, leftovers refused; every error "scarasim: error: ".
+    std::vector<std::string> args(argv + 1, argv + argc);
     try {
-        app.parse(argc, argv);
-    } catch (const CLI::ParseError& e) {
-        const int code = app.exit(e, out, err);
-        return code == 0 ? 0 : 2;
+        if (!args.empty() && args[0].size() > 0 && args[0][0] != '-' &&
+            std::find(kCommands.begin(), kCommands.end(), args[0]) == kCommands.end())
+            throw usage("unknown command '" + args[0] + "'" + suggestion(args[0], kCommands));
+        if (!args.empty() && args[0].size() > 1 && args[0][0] == '-' && args[0] != "-h" && args[0] != "--help" &&
+            args[0] != "--version") {
+            const std::string option = args[0].substr(0, args[0].find('='));
+            throw usage("unknown option '" + option + "'" + suggestion(option, {"--help", "--version"}));
+        }
+        // "-.5" would read as an option to CLI11; it is the number -0.5 (the value stays the same).
+        // "-inf" and "-nan" would read as options too: they are not numbers.
+        if (!args.empty() && (args[0] == "fk" || args[0] == "ik"))
+            for (std::string& a : args) {
+                if (a.size() > 2 && a[0] == '-' && a[1] == '.' && a[2] >= '0' && a[2] <= '9') a.insert(1, "0");
+                std::string lower;
+                for (char c : a) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+                if (lower == "-inf" || lower == "-infinity" || lower == "-nan")
+                    throw usage(args[0] + ": '" + a + "' is not a finite decimal number");
+            }
+        std::vector<const char*> pointers = {argc > 0 ? argv[0] : "scarasim"};
+        for (const std::string& a : args) pointers.push_back(a.c_str());
+        try {
+            app.parse(static_cast<int>(pointers.size()), pointers.data());
+        } catch (const CLI::ParseError& e) {
+            if (e.get_exit_code() == 0) return app.exit(e, out, err) == 0 ? 0 : 2;  // --help, --version
+            throw usage(parse_error_message(e, args));
+        }
+        for (const CLI::App* command : app.get_subcommands()) refuse_leftovers(*command);
+        refuse_leftovers(app);
+        require_value(*run, "--output", run_options.output_dir);
+        require_value(*batch, "--output", batch_options.output_dir);
+        require_value(*batch, "--shard", shard);
+        require_value(*envelope, "--output", env_png, true);
+        require_value(*envelope, "--csv", env_csv, true);
+        for (auto [command, choice] : {std::pair{fk, &fk_robot}, {ik, &ik_robot}, {envelope, &env_robot}}) {
+            require_value(*command, "--robot", choice->preset);
+            require_value(*command, "--task", choice->task);
+        }
+        require_value(*ik, "--elbow", ik_elbow);
+    } catch (const InputError& e) {
+        err << "scarasim: error: " << e.what() << "\n";
+        return 2;
     }
     try {
         return action();
