@@ -9,7 +9,7 @@ packages=(build-essential cmake pkg-config
           libeigen3-dev libsundials-dev libgnuplot-iostream-dev libboost-iostreams-dev
           libboost-filesystem-dev libboost-system-dev
           libcli11-dev libyaml-cpp-dev libinih-dev gnuplot-nox
-          libgtest-dev libgmock-dev libbenchmark-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,4 +1,5 @@
 find_package(GTest REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # tests check that every JSON written parses
 include(GoogleTest)
 
 add_executable(scarasim_tests
@@ -15,8 +16,9 @@ add_executable(scarasim_tests
   test_sundials_parts.cpp
   test_cli.cpp
   test_end_to_end.cpp
+  test_hostile_input.cpp
 )
-target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main)
+target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(scarasim_tests PRIVATE
   SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARASIM_BINARY="$<TARGET_FILE:scarasim>")
 add_dependencies(scarasim_tests scarasim)

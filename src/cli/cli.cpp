@@ -433,6 +433,16 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
             app.parse(static_cast<int>(pointers.size()), pointers.data());
         } catch (const CLI::ParseError& e) {
             if (e.get_exit_code() == 0) return app.exit(e, out, err) == 0 ? 0 : 2;  // --help, --version
+            // An unknown option explains the error better than what CLI11 made of the arguments after it
+            // (`ik 0.4 0.1 --elbwo righty`: "righty" is no third coordinate).
+            for (CLI::App* command : app.get_subcommands([&](CLI::App* c) { return !args.empty() && c->get_name() == args[0]; }))
+                for (const std::string& a : args)
+                    if (a.size() > 2 && a[0] == '-' && a[1] == '-') {
+                        const std::string option = a.substr(0, a.find('='));
+                        const auto names = option_names(*command);
+                        if (std::find(names.begin(), names.end(), option) == names.end())
+                            throw usage(args[0] + ": unknown option '" + option + "'" + suggestion(option, names));
+                    }
             throw usage(parse_error_message(e, args));
         }
         for (const CLI::App* command : app.get_subcommands()) refuse_leftovers(*command);
