@@ -455,7 +455,7 @@ TEST(CsvReader, QuotesCrlfAndEmptyCells) {
 TEST(JsonOutput, StringsAreValidUtf8WhateverTheInput) {
     std::ostringstream out;
     JsonWriter j(out);
-    const std::string hostile = std::string("caf\xe9 \x01\x1f tab\t \xff\xfe \xc0\xaf \xed\xa0\x80 \xf4\x90\x80\x80 ok \xc3\xa9 \xf0\x9f\x98\x80 \"q\" \\", 47);
+    const std::string hostile = "caf\xe9 \x01\x1f tab\t \xff\xfe \xc0\xaf \xed\xa0\x80 \xf4\x90\x80\x80 ok \xc3\xa9 \xf0\x9f\x98\x80 \"q\" \\";
     j.begin_object().value("text", hostile).value(std::string("k\xe9y"), 1.0).end_object();
     nlohmann::json parsed;
     ASSERT_NO_THROW(parsed = nlohmann::json::parse(out.str())) << out.str();

@@ -179,7 +179,21 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{"IniSyntax", TaskFormat::ini, "[simulate\nduration = 1\n", "INI syntax", 1},
         Bad{"IniEmpty", TaskFormat::ini, "\n; nothing\n", "empty", 0},
         Bad{"IniBinary", TaskFormat::ini, std::string("ab\0cd", 5), "not a text file", 0},
-        Bad{"IniLinkThree", TaskFormat::ini, "[link1]\nmass = 1\n[link3]\nmass = 2\n", "link3", 3}),
+        Bad{"IniLinkThree", TaskFormat::ini, "[link1]\nmass = 1\n[link3]\nmass = 2\n", "link3", 3},
+        Bad{"IniLinkIndexNotANumber", TaskFormat::ini, "[robot]\nlinks[zz] = 1\n", "[robot] links[zz]", 2},
+        Bad{"IniMotionNotANumber", TaskFormat::ini, "[simulate]\nduration = 1\n[motion.x]\ntype = dwell\n", "[motion.x]", 3},
+        Bad{"IniDottedKey", TaskFormat::ini, "[motion.1]\ntype = joint\nto.q = 1, 2\n", "[motion.1] to.q", 3},
+        Bad{"IniToAndToQ", TaskFormat::ini, "[motion.1]\ntype = joint\nto = 0.3, 0.1\nto_q = 1, 2\n", "[motion.1] to_q", 4},
+        Bad{"IniValueAndGroup", TaskFormat::ini, "[simulate]\ninitial = 1\ninitial_q = 1, 2\n", "[simulate] initial_q", 3},
+        Bad{"IniLatin1", TaskFormat::ini, "[output]\ndir = caf\xe9\n", "[output] dir", 2},
+        Bad{"YamlLatin1", TaskFormat::yaml, "output:\n  dir: caf\xe9\n", "output.dir", 2},
+        Bad{"YamlTooDeep", TaskFormat::yaml, "x: " + std::string(1000, '['), "nested deeper than 64 levels", 1},
+        Bad{"YamlAliasBomb", TaskFormat::yaml, "a: &a [x, x, x, x, x, x, x, x, x, x]\nb: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]\n"
+                                               "c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b]\nd: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c]\n"
+                                               "e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d]\nf: [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]\n",
+            "more than 100000 values", 0},
+        Bad{"YamlComplexKey", TaskFormat::yaml, "robot: {[a]: 1}\n", "robot: a key must be a plain value", 1},
+        Bad{"Utf16", TaskFormat::yaml, std::string("\xFF\xFEn\0a\0", 6), "UTF-16", 1}),
     [](const ::testing::TestParamInfo<Bad>& info) { return std::string(info.param.name); });
 
 TEST(TaskFile, IniKeysAreShownAsTheIniFileWritesThem) {
@@ -203,6 +217,34 @@ TEST(TaskFile, IniKeysAreShownAsTheIniFileWritesThem) {
     } catch (const InputError& e) {
         EXPECT_EQ(std::string(e.what()), "v.ini:2: [link2] mass: -1 must be > 0");
     }
+}
+
+TEST(TaskFile, IniMessagesNameTheSectionsAsWritten) {
+    try {
+        parse_task("[motion.10]\ntype = dwell\nduration = 1\n[motion.20]\ntype = dwell\nduration = -1\n", "g.ini", TaskFormat::ini);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), "g.ini:6: [motion.20] duration: -1 must be >= 0 [s]");
+    }
+}
+
+TEST(TaskFile, YamlAliasesAreCopiesAtTheirPlace) {
+    const Task t = parse_task("start: {q: &q [10, 20]}\nmotion:\n  - {type: joint, to: {q: [0, 0]}, duration: 1}\n"
+                              "  - {type: joint, to: {q: *q}, duration: 1}\n",
+                              "a.yaml", TaskFormat::yaml);
+    ASSERT_EQ(t.motion.size(), 2u);
+    EXPECT_NEAR(rad_to_deg((*t.motion[1].to.q)[1]), 20.0, 1e-12);
+    EXPECT_EQ(t.line_of("motion[1].to.q"), 4);  // the alias's line, not the anchor's
+}
+
+TEST(TaskFile, IniLongLinesKeepInihsRules) {
+    const std::string v(5000, 'v');
+    const Task t = parse_task("[output]\ndir =   " + v + ";not a comment ; a comment " + std::string(5000, 'c') + "\n" +
+                                  "; " + std::string(20000, ';') + "\nplots = no\n[simulate]\nduration = 1\n",
+                              "l.ini", TaskFormat::ini);
+    EXPECT_EQ(*t.output.dir, v + ";not a comment");
+    EXPECT_FALSE(t.output.plots);
+    EXPECT_EQ(t.line_of("output.plots"), 4);
 }
 
 TEST(TaskFile, UnknownExtensionAndMissingFile) {
