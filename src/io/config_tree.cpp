@@ -654,24 +654,42 @@ private:
 
     // Puts a leaf at a path of map keys, refusing a key that is both a value and a group of keys
     // ([robot] friction = 1 with viscous = ..., [simulate] controller_model = 1 with [controller_model]).
+    // Keys are found through an index of their places (a section of 75 000 keys took 11 s by search).
     void insert(const std::vector<std::string>& path, ConfigNode leaf, const std::string& shown, int line) {
         ConfigNode* node = &root;
-        for (size_t i = 0; i + 1 < path.size(); ++i) {
-            const ConfigNode* existing = node->find(path[i]);
-            if (existing && existing->kind != ConfigNode::Kind::map)
-                throw InputError(shown, "'" + path[i] + "' is given as a value on line " + std::to_string(existing->line) +
-                                            " and as a group of keys here",
-                                 file_, line);
-            node = &node->entry(path[i], line);
+        std::string prefix;
+        for (size_t i = 0; i < path.size(); ++i) {
+            auto& places = index_[prefix];
+            const auto found = places.find(path[i]);
+            const bool last = i + 1 == path.size();
+            if (found != places.end()) {
+                ConfigNode& existing = node->entries[found->second].second;
+                if (last)
+                    throw InputError(shown, existing.kind == ConfigNode::Kind::map
+                                                ? "'" + path[i] + "' is a group of keys (line " + std::to_string(existing.line) +
+                                                      "), not a single value"
+                                                : "key given twice",
+                                     file_, line);
+                if (existing.kind != ConfigNode::Kind::map)
+                    throw InputError(shown, "'" + path[i] + "' is given as a value on line " + std::to_string(existing.line) +
+                                                " and as a group of keys here",
+                                     file_, line);
+                node = &existing;
+            } else {
+                node->kind = ConfigNode::Kind::map;
+                places.emplace(path[i], node->entries.size());
+                if (last) {
+                    node->entries.emplace_back(path[i], std::move(leaf));
+                    return;
+                }
+                ConfigNode group;
+                group.kind = ConfigNode::Kind::map;
+                group.line = line;
+                node->entries.emplace_back(path[i], std::move(group));
+                node = &node->entries.back().second;
+            }
+            prefix += path[i] + '\n';
         }
-        if (const ConfigNode* existing = node->find(path.back()))
-            throw InputError(shown, existing->kind == ConfigNode::Kind::map
-                                        ? "'" + path.back() + "' is a group of keys (line " + std::to_string(existing->line) +
-                                              "), not a single value"
-                                        : "key given twice",
-                             file_, line);
-        node->kind = ConfigNode::Kind::map;
-        node->entries.emplace_back(path.back(), std::move(leaf));
     }
 
     void put_links(std::map<int, Section>& links, const std::string& key, const std::vector<std::string>& where) {
@@ -729,6 +747,7 @@ private:
     const std::string& file_;
     std::set<std::string> seen_;
     std::map<int, Section> motions_, links_, controller_links_;
+    std::unordered_map<std::string, std::unordered_map<std::string, size_t>> index_;  // path -> key -> place in entries
     size_t values_ = 0;
 };
 
