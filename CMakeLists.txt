@@ -66,6 +66,7 @@ add_library(scarasim_lib STATIC
   src/io/config_tree.cpp
   src/io/task_file.cpp
   src/io/output_files.cpp
+  src/io/output_folder.cpp
   src/io/plots.cpp
   src/app/run.cpp
   src/app/batch.cpp

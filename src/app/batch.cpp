@@ -2,7 +2,7 @@
 
 #include <atomic>
 #include <filesystem>
-#include <map>
+#include <optional>
 #include <mutex>
 #include <ostream>
 #include <set>
@@ -11,6 +11,7 @@
 
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/output_files.hpp"
+#include "scarasim/io/output_folder.hpp"
 #include "scarasim/app/run.hpp"
 #include "scarasim/io/task_file.hpp"
 
@@ -34,10 +35,16 @@ void parse_shard(const std::string& text, BatchOptions& options) {
 namespace {
 
 struct Outcome {
-    std::string name, file, status, error, folder;
+    std::string name, file, status, error, folder, warnings;
     int exit_code = 0;
-    double duration = 0.0, peak_tau1 = 0.0, peak_tau2 = 0.0, max_e_xy = 0.0;
+    // Figures of a task that ran to the end; none (an empty cell) when it failed, was invalid or has no
+    // such figure (no motion: no plan; no reference: no tracking error).
+    std::optional<double> duration, peak_tau1, peak_tau2, max_e_xy;
 };
+
+std::string cell(const std::optional<double>& v) { return v ? format_number(*v) : std::string(); }
+
+const char* status_of(int exit_code) { return exit_code == 0 ? "ok" : exit_code == 2 ? "invalid" : "failed"; }
 
 std::string csv_text(const std::string& s) {
     if (s.find_first_of(",\"\n") == std::string::npos) return s;
@@ -52,12 +59,16 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
     std::vector<size_t> mine;
     for (size_t k = 0; k < files.size(); ++k)
         if (static_cast<int>(k % static_cast<size_t>(options.shard_count)) == options.shard_index - 1) mine.push_back(k);
-    std::filesystem::create_directories(options.output_dir);
+    // The batch holds its folder from start to end (a second batch into it waits) and, inside, each
+    // task's folder while that task runs, without waiting: a process only ever waits holding no lock,
+    // so no two can wait for each other. batch.csv goes first and is written last, like summary.json.
+    OutputFolder folder(options.output_dir, OutputFolder::Wait::yes, &err);
+    folder.clear({"batch.csv"});
 
     // Load first (serially: cheap), so that folder names are known and unique.
     std::vector<Outcome> outcomes(mine.size());
     std::vector<std::optional<Task>> tasks(mine.size());
-    std::map<std::string, int> used;
+    std::set<std::string> used;
     for (size_t i = 0; i < mine.size(); ++i) {
         Outcome& o = outcomes[i];
         o.file = files[mine[i]];
@@ -72,8 +83,9 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
             o.error = e.message;
             continue;
         }
-        const int n = used[o.name]++;
-        o.folder = o.name + (n ? "-" + std::to_string(n + 1) : "");
+        // One folder per task: name, name-2, name-3, ... skipping any already taken ("a-2" may be a name).
+        o.folder = o.name;
+        for (int n = 2; !used.insert(o.folder).second; ++n) o.folder = o.name + "-" + std::to_string(n);
     }
 
     std::atomic<size_t> next{0}, finished{0};
@@ -86,24 +98,27 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
                 ro.output_dir = (std::filesystem::path(options.output_dir) / o.folder).string();
                 ro.plots = options.plots;
                 ro.quiet = true;
-                std::ostringstream log;
+                ro.wait_for_folder = false;
+                std::ostringstream log, warnings;
+                ro.warnings = &warnings;
                 try {
                     const RunResult r = run_task(*tasks[i], ro, log);
-                    o.status = r.status;
                     o.exit_code = r.exit_code;
+                    o.status = status_of(r.exit_code);
                     o.error = r.error;
-                    if (r.plan) {
+                    if (r.exit_code == 0 && r.plan) {
                         o.duration = r.plan->duration;
                         o.peak_tau1 = r.plan->peak_tau[0];
                         o.peak_tau2 = r.plan->peak_tau[1];
                     }
-                    if (r.simulation) o.max_e_xy = r.simulation->max_e_xy;
+                    if (r.exit_code == 0 && r.simulation && r.plan) o.max_e_xy = r.simulation->max_e_xy;
                 } catch (...) {
                     const ErrorOutcome e = outcome_of(std::current_exception());
                     o.status = e.status;
                     o.exit_code = e.exit_code;
                     o.error = e.message;
                 }
+                o.warnings = warnings.str();
             }
             const size_t done = ++finished;
             if (options.progress) {
@@ -118,15 +133,15 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
     for (auto& t : pool) t.join();
     if (options.progress && !mine.empty()) err << "\n";
 
-    AtomicFile csv((std::filesystem::path(options.output_dir) / "batch.csv").string());
+    AtomicFile csv(folder.file("batch.csv"));
     csv.stream() << "index,name,file,folder,status,exit_code,duration,peak_tau1,peak_tau2,max_e_xy,error\n";
     int worst = 0, failed = 0;
     for (size_t i = 0; i < mine.size(); ++i) {
         const Outcome& o = outcomes[i];
         csv.stream() << mine[i] << ',' << csv_text(o.name) << ',' << csv_text(o.file) << ',' << csv_text(o.folder) << ','
-                     << o.status << ',' << o.exit_code << ',' << format_number(o.duration) << ','
-                     << format_number(o.peak_tau1) << ',' << format_number(o.peak_tau2) << ','
-                     << format_number(o.max_e_xy) << ',' << csv_text(o.error) << '\n';
+                     << o.status << ',' << o.exit_code << ',' << cell(o.duration) << ',' << cell(o.peak_tau1) << ','
+                     << cell(o.peak_tau2) << ',' << cell(o.max_e_xy) << ',' << csv_text(o.error) << '\n';
+        err << o.warnings;
         if (o.exit_code != 0) {
             ++failed;
             err << "scarasim batch: " << o.file << ": " << o.error << "\n";
@@ -136,7 +151,7 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
     csv.commit();
     out << mine.size() - static_cast<size_t>(failed) << " of " << mine.size() << " tasks ok";
     if (options.shard_count > 1) out << " (shard " << options.shard_index << "/" << options.shard_count << ")";
-    out << "; results in " << (std::filesystem::path(options.output_dir) / "batch.csv").string() << "\n";
+    out << "; results in " << folder.file("batch.csv") << "\n";
     return worst;
 }
 

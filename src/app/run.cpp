@@ -7,7 +7,9 @@
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/output_files.hpp"
+#include "scarasim/io/output_folder.hpp"
 #include "scarasim/io/plots.hpp"
+#include "scarasim/io/task_file.hpp"
 #include "scarasim/version.hpp"
 
 namespace scarasim {
@@ -65,6 +67,17 @@ void write_robot(JsonWriter& j, const RobotParameters& p) {
         .end_object();
 }
 
+void write_plots(JsonWriter& j, const PlotsOutcome& plots) {
+    j.begin_object("plots").value("status", plots.status);
+    if (!plots.reason.empty()) j.value("reason", plots.reason);
+    if (plots.status == "ok") {
+        j.begin_array("files");
+        for (const std::string& f : plots.files) j.value("", f);
+        j.end_array();
+    }
+    j.end_object();
+}
+
 void write_summary(const std::string& path, const Task& task, const RunResult& result, const Controller* controller,
                    const SimulationOptions* sim_options) {
     AtomicFile file(path);
@@ -73,7 +86,8 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
         .value("scarasim_version", kVersion)
         .value("task", task.name)
         .value("file", task.file)
-        .value("status", result.status);
+        .value("status", result.status)
+        .value("exit_code", result.exit_code);
     if (!result.error.empty()) j.value("error", result.error);
     j.value("units", "SI; angles in rad");
     write_robot(j, task.robot);
@@ -128,6 +142,23 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
                 .end_object();
         j.value("wall_time", s.wall_time).end_object();
     }
+    write_plots(j, result.plots);
+    j.end_object();
+    file.commit();
+}
+
+// The summary of a task file that could not be read: nothing stale beside it claims "ok".
+void write_unreadable_summary(const std::string& path, const std::string& task_file, const RunResult& result) {
+    AtomicFile file(path);
+    JsonWriter j(file.stream());
+    j.begin_object()
+        .value("scarasim_version", kVersion)
+        .null("task")
+        .value("file", task_file)
+        .value("status", result.status)
+        .value("exit_code", result.exit_code)
+        .value("error", result.error);
+    write_plots(j, result.plots);
     j.end_object();
     file.commit();
 }
@@ -209,11 +240,25 @@ RunResult check_task(const Task& task, std::ostream& log) {
 RunResult run_task(const Task& task, const RunOptions& options, std::ostream& log) {
     RunResult result;
     result.output_dir = output_dir_of(task, options.output_dir);
-    const std::filesystem::path dir(result.output_dir);
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw InputError("-o", "cannot create the output folder '" + result.output_dir + "': " + ec.message());
-    for (const char* stale : {"plan.csv", "sim.csv"}) std::filesystem::remove(dir / stale, ec);
+    // Held until the end: no other scarasim process writes here meanwhile. Cleared before anything is
+    // written, summary.json first, so that a killed run leaves no summary beside a partial set.
+    std::optional<OutputFolder> held;
+    try {
+        held.emplace(result.output_dir, options.wait_for_folder ? OutputFolder::Wait::yes : OutputFolder::Wait::no,
+                     options.warnings);
+    } catch (const InputError& e) {
+        if (options.output_dir.empty() && task.output.dir) throw task.error("output.dir", e.message());
+        throw;
+    }
+    OutputFolder& folder = *held;
+    folder.clear(run_output_names(), run_helper_names());
+    auto warn = [&](const std::string& message) {
+        if (options.warnings) *options.warnings << "scarasim: warning: " << message << "\n" << std::flush;
+    };
+    const bool plots_on = options.plots && task.output.plots;
+    if (options.animate && !plots_on)
+        warn(std::string("--animate has no effect: plots are off (") + (options.plots ? "output.plots: false" : "--no-plots") + ")");
+    bool outputs_failed = false;  // an output could not be written (disk full): no plots then
 
     const RobotModel model(task.robot);
     std::optional<Controller> controller;
@@ -235,7 +280,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
             plot.trajectory = &*planned.trajectory;
             plot.plan_rows = &planned.rows;
             plot.report = &*result.plan;
-            write_plan_csv((dir / "plan.csv").string(), planned.rows);
+            write_plan_csv(folder.file("plan.csv"), planned.rows);
             if (!options.quiet) print_plan_report(log, planned.report);
         }
         if (result.plan && !result.plan->feasible()) {
@@ -258,7 +303,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
                                                                                : CvodeIntegrator::Method::adams;
             result.simulation = simulate(model, *controller, q0, qd0, sim_options);
             const SimulationResult& sim = *result.simulation;
-            write_sim_csv((dir / "sim.csv").string(), sim, planned.trajectory.has_value());
+            write_sim_csv(folder.file("sim.csv"), sim, planned.trajectory.has_value());
             plot.simulation = &sim;
             if (!sim.error.empty()) {
                 fail(1, "integrator failure at t = " + fmt(sim.rows.back().t) + " s: " + sim.error);
@@ -279,25 +324,77 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
     } catch (...) {
         const ErrorOutcome o = outcome_of(std::current_exception());
         fail(o.exit_code, o.message);
+        try {
+            throw;
+        } catch (const OutputError&) {
+            outputs_failed = true;
+        } catch (...) {
+        }
     }
-    // Plots first, so that summary.json also says when they failed.
-    if (options.plots && task.output.plots && result.exit_code != 2) {
+    if (result.exit_code == 2) {  // bad input: no CSV of it stays, whatever was written before the error
+        for (const char* name : {"plan.csv", "sim.csv"}) folder.remove(name);
+    }
+    // Plots before the summary, so that it says what became of them. A plot that cannot be drawn does
+    // not fail the run: its CSVs and summary are what it is for.
+    if (!plots_on) {
+        result.plots = {"disabled", options.plots ? "output.plots is false" : "--no-plots", {}};
+    } else if (result.exit_code == 2) {
+        result.plots = {"skipped", "the task is invalid", {}};
+    } else if (outputs_failed) {
+        result.plots = {"skipped", "the other outputs could not be written", {}};
+    } else {
         try {
             plot.animate = options.animate;
-            render_run_plots(plot, result.output_dir);
-        } catch (const std::exception& e) {
-            if (result.exit_code == 0) fail(1, std::string("plotting failed: ") + e.what());
+            result.plots = {"ok", "", render_run_plots(plot, result.output_dir)};
+        } catch (const GnuplotError& e) {
+            result.plots = {"skipped", e.what(), {}};
+            warn("plots skipped: " + result.plots.reason);
+        } catch (...) {  // the plots cannot be written (disk full): the run cannot be done
+            const ErrorOutcome o = outcome_of(std::current_exception());
+            result.plots = {"skipped", o.message, {}};
+            if (result.exit_code == 0) fail(o.exit_code, o.message);
         }
     }
     try {
-        write_summary((dir / "summary.json").string(), task, result, controller ? &*controller : nullptr, &sim_options);
-    } catch (const std::exception& e) {
-        if (result.exit_code == 0) fail(1, std::string("writing summary.json failed: ") + e.what());
+        write_summary(folder.file("summary.json"), task, result, controller ? &*controller : nullptr, &sim_options);
+    } catch (...) {
+        const ErrorOutcome o = outcome_of(std::current_exception());
+        if (result.exit_code == 0) fail(o.exit_code, o.message);
     }
     if (!options.quiet) {
         if (result.exit_code == 0) log << "ok: outputs in " << result.output_dir << "\n";
     }
     return result;
+}
+
+RunResult run_file(const std::string& file, const RunOptions& options, std::ostream& log, std::ostream& warnings) {
+    RunOptions with_warnings = options;
+    with_warnings.warnings = &warnings;
+    std::optional<Task> task;
+    try {
+        task.emplace(load_task(file));
+    } catch (...) {
+        RunResult result;
+        const ErrorOutcome o = outcome_of(std::current_exception());
+        result.exit_code = o.exit_code;
+        result.status = "failed";
+        result.error = o.message;
+        result.plots = {"skipped", "the task file could not be read", {}};
+        if (!options.output_dir.empty()) {
+            // The folder is known only from -o. Its old outputs would look like this task's: they go, and
+            // a summary says why. The task's error is the one reported; a folder that cannot be used
+            // (not a folder, disk full) shows once the task reads.
+            result.output_dir = options.output_dir;
+            try {
+                OutputFolder folder(options.output_dir, OutputFolder::Wait::yes, &warnings);
+                folder.clear(run_output_names(), run_helper_names());
+                write_unreadable_summary(folder.file("summary.json"), file, result);
+            } catch (...) {
+            }
+        }
+        return result;
+    }
+    return run_task(*task, with_warnings, log);
 }
 
 }  // namespace scarasim

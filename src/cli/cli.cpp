@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <iostream>
 #include <ostream>
 #include <string>
 
@@ -112,32 +113,37 @@ int command_presets(std::ostream& out) {
 }
 
 int command_envelope(const RobotChoice& robot, const std::string& png, const std::string& csv, std::ostream& out) {
+    // "-" is standard output: the data alone goes there, the report to the error stream.
+    if (png == "-" && csv == "-") throw InputError("--csv", "only one of -o and --csv can be '-' (standard output)");
+    // Targets are checked before anything is computed: a folder, a disk or a socket is refused.
+    if (!csv.empty()) OutputTarget::of(csv);
+    if (!png.empty()) OutputTarget::of(png);
+    std::ostream& report = png == "-" || csv == "-" ? std::cerr : out;
     const RobotModel model = robot.model();
     const EnvelopeGrid grid = compute_envelope(model, 401);
     double area[4] = {0, 0, 0, 0};
     for (unsigned char c : grid.cells) area[c] += grid.step * grid.step;
-    out << "robot " << model.parameters().name << ": reach " << fixed(model.inner_radius(), 6) << " .. "
-        << fixed(model.reach(), 6) << " m\n"
-        << "reachable area: both elbows " << fixed(area[3], 4) << " m^2, righty only " << fixed(area[1], 4)
-        << " m^2, lefty only " << fixed(area[2], 4) << " m^2 (grid " << grid.n << " x " << grid.n << ")\n";
+    report << "robot " << model.parameters().name << ": reach " << fixed(model.inner_radius(), 6) << " .. "
+           << fixed(model.reach(), 6) << " m\n"
+           << "reachable area: both elbows " << fixed(area[3], 4) << " m^2, righty only " << fixed(area[1], 4)
+           << " m^2, lefty only " << fixed(area[2], 4) << " m^2 (grid " << grid.n << " x " << grid.n << ")\n";
     if (!csv.empty()) {
         CsvWriter w(csv, {"elbow", "edge", "q1", "q2", "x", "y"});
         for (const EnvelopeCurve& c : envelope_boundary(model))
             for (size_t k = 0; k < c.q.size(); ++k)
                 w.row({double(c.elbow + 1), double(c.edge + 1), c.q[k][0], c.q[k][1], c.points[k].x(), c.points[k].y()});
         w.commit();
-        out << "boundary curves: " << csv << "\n";
+        report << "boundary curves: " << csv << "\n";
     }
     if (!png.empty()) {
         render_envelope_plot(model, png);
-        out << "plot: " << png << "\n";
+        report << "plot: " << png << "\n";
     }
     return 0;
 }
 
 int command_run(const std::string& file, const RunOptions& options, std::ostream& out, std::ostream& err) {
-    const Task task = load_task(file);
-    const RunResult r = run_task(task, options, out);
+    const RunResult r = run_file(file, options, out, err);
     if (r.exit_code != 0) err << "scarasim: " << (r.exit_code == 2 ? "error: " : "failed: ") << r.error << "\n";
     return r.exit_code;
 }

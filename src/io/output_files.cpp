@@ -1,8 +1,16 @@
 #include "scarasim/io/output_files.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <iostream>
 #include <sstream>
 #include <stdexcept>
 
@@ -10,36 +18,268 @@
 
 namespace scarasim {
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), temporary_(path_ + ".tmp") {
-    out_.open(temporary_, std::ios::binary | std::ios::trunc);
-    if (!out_) throw std::runtime_error("cannot write " + temporary_);
+namespace {
+
+constexpr size_t kBlock = 1 << 16;  // [bytes] written at once: fewer stream calls and system calls
+
+std::string quote_path(const std::string& path) { return "'" + path + "'"; }
+
+std::string parent_of(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    if (slash == std::string::npos) return ".";
+    if (slash == 0) return "/";
+    return path.substr(0, slash);
 }
 
-AtomicFile::~AtomicFile() {
-    if (!committed_) {
-        out_.close();
-        std::remove(temporary_.c_str());
+std::string base_of(const std::string& path) {
+    const size_t slash = path.find_last_of('/');
+    return slash == std::string::npos ? path : path.substr(slash + 1);
+}
+
+bool same_folder(const std::string& a, const std::string& b) {
+    if (parent_of(a) == parent_of(b)) return true;
+    struct stat sa, sb;
+    return ::stat(parent_of(a).c_str(), &sa) == 0 && ::stat(parent_of(b).c_str(), &sb) == 0 && sa.st_dev == sb.st_dev &&
+           sa.st_ino == sb.st_ino;
+}
+
+[[noreturn]] void open_failed(const std::string& path, const std::string& opened, int errnum) {
+    if (errnum == ENOENT || errnum == ENOTDIR)
+        throw InputError("", "cannot write " + quote_path(path) + ": the folder " + quote_path(parent_of(opened)) +
+                                 " does not exist");
+    throw OutputError("cannot write " + quote_path(path) + ": " + describe_write_error(errnum));
+}
+
+std::atomic<unsigned long> temporary_counter{0};
+
+}  // namespace
+
+std::string describe_write_error(int errnum) {
+    switch (errnum) {
+        case ENOSPC: return "disk full (no space left on device)";
+#ifdef EDQUOT
+        case EDQUOT: return "disk full (disk quota exceeded)";
+#endif
+        case EIO: return "I/O error";
+        case EFBIG: return "file too large";
+        case EROFS: return "read-only file system";
+        case EACCES:
+        case EPERM: return "permission denied";
+        default: return std::strerror(errnum);
     }
 }
 
+OutputTarget OutputTarget::of(const std::string& path) {
+    OutputTarget t;
+    t.path = path;
+    if (path == "-") {
+        t.kind = Kind::standard_output;
+        t.resolved = "-";
+        return t;
+    }
+    if (path.empty()) throw InputError("", "an output file needs a name");
+    std::string p = path;
+    for (int links = 0;; ++links) {
+        struct stat st;
+        if (::lstat(p.c_str(), &st) != 0) {
+            if (errno != ENOENT) open_failed(path, p, errno);
+            struct stat folder;
+            if (::stat(parent_of(p).c_str(), &folder) != 0 || !S_ISDIR(folder.st_mode)) open_failed(path, p, ENOENT);
+            t.kind = Kind::replace;  // a new file
+            t.resolved = p;
+            return t;
+        }
+        if (S_ISLNK(st.st_mode)) {
+            if (links == 40) throw InputError("", quote_path(path) + ": too many levels of symbolic links");
+            std::vector<char> target(static_cast<size_t>(st.st_size > 0 ? st.st_size : 4095) + 1);
+            const ssize_t n = ::readlink(p.c_str(), target.data(), target.size());
+            if (n < 0) open_failed(path, p, errno);
+            const std::string link(target.data(), static_cast<size_t>(n));
+            p = !link.empty() && link[0] == '/' ? link : parent_of(p) + "/" + link;
+            continue;
+        }
+        t.resolved = p;
+        if (S_ISREG(st.st_mode)) {
+            t.kind = Kind::replace;
+        } else if (S_ISCHR(st.st_mode) || S_ISFIFO(st.st_mode)) {
+            t.kind = Kind::through;
+        } else if (S_ISDIR(st.st_mode)) {
+            throw InputError("", quote_path(path) + " is a folder, not a file");
+        } else {
+            throw InputError("", quote_path(path) + " is a " + (S_ISBLK(st.st_mode) ? "block device" : "socket") +
+                                     ": scarasim writes regular files, character devices and FIFOs");
+        }
+        return t;
+    }
+}
+
+std::string temporary_name(const std::string& folder, const std::string& name) {
+    return folder + "/." + name + "." + std::to_string(static_cast<long>(::getpid())) + "." +
+           std::to_string(temporary_counter++) + ".tmp";
+}
+
+std::optional<long> temporary_owner(const std::string& file_name, const std::string& name) {
+    // ".<name>.<pid>.<n>.tmp"
+    const std::string head = "." + name + ".", tail = ".tmp";
+    if (file_name.size() <= head.size() + tail.size() || file_name.compare(0, head.size(), head) != 0 ||
+        file_name.compare(file_name.size() - tail.size(), tail.size(), tail) != 0)
+        return std::nullopt;
+    const std::string middle = file_name.substr(head.size(), file_name.size() - head.size() - tail.size());
+    const size_t dot = middle.find('.');
+    auto digits = [](const std::string& s) {
+        return !s.empty() && s.size() < 19 && s.find_first_not_of("0123456789") == std::string::npos;
+    };
+    if (dot == std::string::npos || !digits(middle.substr(0, dot)) || !digits(middle.substr(dot + 1))) return std::nullopt;
+    return std::stol(middle.substr(0, dot));
+}
+
+AtomicFile::Buffer::Buffer(AtomicFile& file) : file_(file), space_(kBlock) {
+    setp(space_.data(), space_.data() + space_.size());
+}
+
+bool AtomicFile::Buffer::drain() {
+    const size_t n = static_cast<size_t>(pptr() - pbase());
+    setp(space_.data(), space_.data() + space_.size());
+    return n == 0 || file_.write_all(space_.data(), n);
+}
+
+AtomicFile::Buffer::int_type AtomicFile::Buffer::overflow(int_type c) {
+    if (!drain()) return traits_type::eof();
+    if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+    *pptr() = traits_type::to_char_type(c);
+    pbump(1);
+    return c;
+}
+
+std::streamsize AtomicFile::Buffer::xsputn(const char* s, std::streamsize n) {
+    if (n <= epptr() - pptr()) {
+        std::memcpy(pptr(), s, static_cast<size_t>(n));
+        pbump(static_cast<int>(n));
+        return n;
+    }
+    if (!drain() || !file_.write_all(s, static_cast<size_t>(n))) return 0;
+    return n;
+}
+
+int AtomicFile::Buffer::sync() { return drain() ? 0 : -1; }
+
+AtomicFile::AtomicFile(std::string path) : target_(OutputTarget::of(path)), buffer_(*this), out_(&buffer_) {
+    switch (target_.kind) {
+        case OutputTarget::Kind::standard_output:
+            std::cout.flush();  // what was printed before comes first
+            std::fflush(stdout);
+            fd_ = STDOUT_FILENO;
+            break;
+        case OutputTarget::Kind::through:
+            // A device or FIFO: written as it is (a FIFO waits here for its reader), never replaced.
+            fd_ = ::open(target_.resolved.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+            if (fd_ < 0) open_failed(target_.path, target_.resolved, errno);
+            break;
+        case OutputTarget::Kind::replace: {
+            const std::string folder = parent_of(target_.resolved), name = base_of(target_.resolved);
+            for (;;) {
+                temporary_ = temporary_name(folder, name);
+                fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+                if (fd_ >= 0 || errno != EEXIST) break;  // EEXIST: left by a killed process of the same pid
+            }
+            if (fd_ < 0) {
+                temporary_.clear();
+                open_failed(target_.path, target_.resolved, errno);
+            }
+            struct stat st;  // the replacement keeps the permissions of the file it replaces
+            if (::stat(target_.resolved.c_str(), &st) == 0 && S_ISREG(st.st_mode)) ::fchmod(fd_, st.st_mode & 07777);
+            break;
+        }
+    }
+}
+
+AtomicFile::~AtomicFile() {
+    if (fd_ >= 0 && fd_ != STDOUT_FILENO) ::close(fd_);
+    if (!committed_ && !temporary_.empty()) ::unlink(temporary_.c_str());
+}
+
+bool AtomicFile::write_all(const char* data, size_t size) {
+    if (error_ != 0) return false;
+    while (size > 0) {
+        const ssize_t n = ::write(fd_, data, size);
+        if (n < 0) {
+            if (errno == EINTR) continue;
+            error_ = errno;
+            return false;
+        }
+        if (n == 0) {
+            error_ = EIO;
+            return false;
+        }
+        data += n;
+        size -= static_cast<size_t>(n);
+    }
+    return true;
+}
+
+void AtomicFile::fail(int errnum) const {
+    throw OutputError("cannot write " + quote_path(target_.path) + ": " + describe_write_error(errnum));
+}
+
+void AtomicFile::write(const char* data, size_t size) {
+    if (!buffer_.drain() || !write_all(data, size)) fail(error_);
+}
+
 void AtomicFile::commit() {
+    if (committed_) return;
     out_.flush();
-    if (!out_) throw std::runtime_error("writing " + temporary_ + " failed (disk full?)");
-    out_.close();
-    if (std::rename(temporary_.c_str(), path_.c_str()) != 0)
-        throw std::runtime_error("cannot rename " + temporary_ + " to " + path_);
+    if (!buffer_.drain() || error_ != 0) fail(error_ != 0 ? error_ : EIO);
+    if (fd_ != STDOUT_FILENO) {
+        const int fd = fd_;
+        fd_ = -1;
+        // close() reports what write() could not (NFS, some FUSE file systems). No fsync: these outputs
+        // must survive the process being killed, which needs none; power loss would (2.6 ms a file here).
+        if (::close(fd) != 0 && errno != EINTR) fail(errno);
+    }
+    if (!temporary_.empty() && ::rename(temporary_.c_str(), target_.resolved.c_str()) != 0) {
+        const int e = errno;
+        throw OutputError("cannot rename " + quote_path(temporary_) + " to " + quote_path(target_.resolved) + ": " +
+                          describe_write_error(e));
+    }
     committed_ = true;
 }
 
-namespace {
-constexpr size_t kBlock = 1 << 16;  // [bytes] written at once: fewer stream calls and system calls
-}  // namespace
+void AtomicFile::publish(const std::string& finished, const std::string& path) {
+    const OutputTarget target = OutputTarget::of(path);
+    if (target.kind == OutputTarget::Kind::replace && same_folder(finished, target.resolved)) {
+        struct stat st;
+        if (::stat(target.resolved.c_str(), &st) == 0 && S_ISREG(st.st_mode)) ::chmod(finished.c_str(), st.st_mode & 07777);
+        if (::rename(finished.c_str(), target.resolved.c_str()) != 0)
+            throw OutputError("cannot rename " + quote_path(finished) + " to " + quote_path(target.resolved) + ": " +
+                              describe_write_error(errno));
+        return;
+    }
+    const int in = ::open(finished.c_str(), O_RDONLY | O_CLOEXEC);
+    if (in < 0) throw OutputError("cannot read " + quote_path(finished) + ": " + describe_write_error(errno));
+    try {
+        AtomicFile out(path);
+        std::vector<char> block(kBlock);
+        for (;;) {
+            const ssize_t n = ::read(in, block.data(), block.size());
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0) throw OutputError("cannot read " + quote_path(finished) + ": " + describe_write_error(errno));
+            if (n == 0) break;
+            out.write(block.data(), static_cast<size_t>(n));
+        }
+        out.commit();
+    } catch (...) {
+        ::close(in);
+        throw;
+    }
+    ::close(in);
+    ::unlink(finished.c_str());
+}
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns)
     : file_(path), columns_(columns.size()) {
     pending_.reserve(kBlock + 4096);
-    for (size_t i = 0; i < columns.size(); ++i) file_.stream() << (i ? "," : "") << columns[i];
-    file_.stream() << '\n';
+    for (size_t i = 0; i < columns.size(); ++i) (pending_ += i ? "," : "") += columns[i];
+    pending_ += '\n';
 }
 
 void CsvWriter::row(std::initializer_list<double> values) { row(std::vector<double>(values)); }
@@ -57,7 +297,7 @@ void CsvWriter::row(const std::vector<double>& values) {
 }
 
 void CsvWriter::flush() {
-    file_.stream().write(pending_.data(), static_cast<std::streamsize>(pending_.size()));
+    file_.write(pending_.data(), pending_.size());  // throws at once when the disk is full
     pending_.clear();
 }
 

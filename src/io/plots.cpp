@@ -1,16 +1,27 @@
 #include "scarasim/io/plots.hpp"
 
-#include <gnuplot-iostream.h>
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
+#include "scarasim/core/error.hpp"
+#include "scarasim/io/output_files.hpp"
 #include "scarasim/model/kinematics.hpp"
 #include "scarasim/model/workspace.hpp"
 
@@ -33,12 +44,6 @@ std::string gp_quote(const std::string& s) {  // gnuplot single-quoted string
 
 // A title with user text (task names with '_' or '^'), shown literally rather than as enhanced text.
 std::string gp_title(const std::string& s) { return gp_quote(s) + " noenhanced"; }
-
-std::string sh_quote(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
 
 struct Num {
     double v;
@@ -111,16 +116,139 @@ bool is_gnuplot_error(const std::string& line) {
     return at != std::string::npos && at + 5 < line.size() && std::isdigit(static_cast<unsigned char>(line[at + 5]));
 }
 
+// The program `name` as execvp would find it on PATH; "" when there is none.
+std::string find_program(const std::string& name) {
+    const char* env = std::getenv("PATH");
+    const std::string path = env ? env : "/bin:/usr/bin";
+    size_t begin = 0;
+    for (;;) {
+        const size_t end = path.find(':', begin);
+        std::string folder = path.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+        if (folder.empty()) folder = ".";
+        const std::string candidate = folder + "/" + name;
+        struct stat st;
+        if (::stat(candidate.c_str(), &st) == 0 && S_ISREG(st.st_mode) && ::access(candidate.c_str(), X_OK) == 0)
+            return candidate;
+        if (end == std::string::npos) return "";
+        begin = end + 1;
+    }
+}
+
+// Writes gnuplot's script; an error names the folder (the script's name is of no use to anyone).
+void write_script(const std::string& path, const std::string& text) {
+    auto fail = [&](int e) {
+        throw OutputError("cannot write the plots into '" + fs::path(path).parent_path().string() + "': " +
+                          describe_write_error(e));
+    };
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
+    if (fd < 0) fail(errno);
+    const char* p = text.data();
+    size_t left = text.size();
+    while (left > 0) {
+        const ssize_t n = ::write(fd, p, left);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) {
+            const int e = n < 0 ? errno : EIO;
+            ::close(fd);
+            fail(e);
+        }
+        p += n;
+        left -= static_cast<size_t>(n);
+    }
+    if (::close(fd) != 0 && errno != EINTR) fail(errno);
+}
+
+// Runs `program script` with no input and its output and errors into `log`; returns the wait status.
+// No shell and no pipe: nothing to break when the program is missing or dies early.
+int run_program(const std::string& program, const std::string& script, const std::string& log) {
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    posix_spawn_file_actions_adddup2(&actions, 2, 1);
+    std::string arg0 = "gnuplot", arg1 = script;
+    char* argv[] = {arg0.data(), arg1.data(), nullptr};
+    pid_t pid = 0;
+    const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) throw GnuplotError("cannot start " + program + ": " + std::strerror(rc));
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0)
+        if (errno != EINTR) throw GnuplotError(std::string("waiting for gnuplot failed: ") + std::strerror(errno));
+    return status;
+}
+
+// Whether a file gnuplot wrote is a whole image: a PNG ends with its IEND chunk, a GIF with ';'.
+// A PNG cut short (disk full) or an empty file is not.
+bool complete_image(const std::string& path) {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) return false;
+    const std::streamoff size = in.tellg();
+    if (size < 16) return false;
+    in.seekg(0);
+    char head[4] = {};
+    in.read(head, 4);
+    const bool png = head[1] == 'P' && head[2] == 'N' && head[3] == 'G';
+    const bool gif = head[0] == 'G' && head[1] == 'I' && head[2] == 'F';
+    char tail[8] = {};
+    in.seekg(size - 8);
+    in.read(tail, 8);
+    if (!in) return false;
+    if (png) return std::string(tail, 8) == std::string("IEND\xae\x42\x60\x82", 8);
+    if (gif) return tail[7] == ';';
+    return true;  // another format: nothing to check
+}
+
+std::string trimmed(const std::string& line) {
+    const size_t a = line.find_first_not_of(" \t\r"), b = line.find_last_not_of(" \t\r");
+    return a == std::string::npos ? std::string() : line.substr(a, b - a + 1);
+}
+
+// A private folder under $TMPDIR (or /tmp) for outputs that go to a device, FIFO or standard output.
+struct ScratchFolder {
+    std::string path;
+    ScratchFolder() {
+        const char* base = std::getenv("TMPDIR");
+        std::string pattern = std::string(base && *base ? base : "/tmp") + "/scarasim-XXXXXX";
+        if (!::mkdtemp(pattern.data()))
+            throw OutputError("cannot make a temporary folder in " + pattern.substr(0, pattern.size() - 16) + ": " +
+                              describe_write_error(errno));
+        path = pattern;
+    }
+    ScratchFolder(const ScratchFolder&) = delete;
+    ScratchFolder& operator=(const ScratchFolder&) = delete;
+    ~ScratchFolder() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+};
+
 struct Renderer {
     const PlotInput& in;
     std::ostringstream s;
     std::vector<std::pair<std::string, std::string>> outputs;  // temporary, final
-    fs::path dir;
+    fs::path dir;               // where the outputs go
+    std::string work;           // where their temporaries are made: beside them, so that publishing is a rename
+    std::string single_output;  // the one output's final path when it is not dir/<name> (scarasim envelope -o)
+    std::vector<std::string> temporaries;  // removed at the end unless published
+
+    Renderer(const PlotInput& input, fs::path output_dir, std::string work_dir)
+        : in(input), dir(std::move(output_dir)), work(std::move(work_dir)) {}
+    Renderer(const Renderer&) = delete;
+    Renderer& operator=(const Renderer&) = delete;
+    ~Renderer() {
+        for (const std::string& t : temporaries) ::unlink(t.c_str());
+    }
+
+    std::string temporary(const std::string& name) {
+        temporaries.push_back(temporary_name(work, name));
+        return temporaries.back();
+    }
 
     void output(const std::string& name, const std::string& terminal) {
-        const std::string final_path = (dir / name).string();
-        outputs.emplace_back(final_path + ".tmp", final_path);
-        s << "set terminal " << terminal << "\nset output " << gp_quote(final_path + ".tmp") << "\n";
+        const std::string final_path = single_output.empty() ? (dir / name).string() : single_output;
+        outputs.emplace_back(temporary(name), final_path);
+        s << "set terminal " << terminal << "\nset output " << gp_quote(outputs.back().first) << "\n";
     }
 
     void data() {
@@ -328,42 +456,56 @@ struct Renderer {
         reset_frame(s);
     }
 
-    void run() {
-        // gnuplot reads a pipe line by line and slowly: the script goes into a file it loads.
-        const fs::path log = dir / ".gnuplot.log", script = dir / ".plots.gp";
+    // Runs gnuplot on the script and publishes the outputs it wrote; returns their names. Throws
+    // GnuplotError with the reason when gnuplot is missing or fails or its outputs are incomplete,
+    // OutputError when they cannot be written.
+    std::vector<std::string> run() {
+        const std::string gnuplot = find_program("gnuplot");
+        if (gnuplot.empty()) throw GnuplotError("gnuplot not found on PATH");
+        // gnuplot reads a pipe line by line and slowly: the script goes into a file it is given.
+        const std::string script = temporary("plots.gp"), log = temporary("gnuplot.log");
         s << "set output\nprint 'scarasim: done'\n";
-        {
-            std::ofstream file(script, std::ios::binary);
-            file << s.str();
-            if (!file) throw std::runtime_error("cannot write " + script.string());
-        }
-        {
-            Gnuplot gp("gnuplot 2>" + sh_quote(log.string()));
-            gp << "load " << gp_quote(script.string()) << "\n";
-            gp.flush();
-        }  // waits for gnuplot to finish
-        std::error_code ec;
-        fs::remove(script, ec);
+        write_script(script, s.str());
+        const int status = run_program(gnuplot, script, log);
         std::ifstream in_log(log);
         std::string line, problems;
+        int shown = 0;
         bool done = false;
         while (std::getline(in_log, line)) {
             if (line == "scarasim: done") done = true;
-            else if (is_gnuplot_error(line)) problems += line + "\n";
+            else if (is_gnuplot_error(line) && shown++ < 3) problems += (problems.empty() ? "" : "; ") + trimmed(line);
         }
-        fs::remove(log, ec);
-        if (!done || !problems.empty()) {
-            for (const auto& [tmp, final_path] : outputs) fs::remove(tmp, ec);
-            throw std::runtime_error("gnuplot failed" + (problems.empty() ? std::string(" (is gnuplot installed?)") : ":\n" + problems));
+        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+            const std::string how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
+                                                      : "was killed by signal " + std::to_string(WTERMSIG(status));
+            throw GnuplotError("gnuplot " + how + (problems.empty() ? "" : ": " + problems));
         }
-        for (const auto& [tmp, final_path] : outputs) fs::rename(tmp, final_path);
+        if (!problems.empty()) throw GnuplotError("gnuplot failed: " + problems);
+        if (!done) throw GnuplotError("gnuplot stopped before the end of the script");
+        for (const auto& [tmp, final_path] : outputs) {
+            if (complete_image(tmp)) continue;
+            const std::string what = "gnuplot wrote no complete " + fs::path(final_path).filename().string();
+            // gnuplot says nothing when its image does not fit on the disk
+            struct statvfs fs_state;
+            if (::statvfs(work.c_str(), &fs_state) == 0 &&
+                static_cast<double>(fs_state.f_bavail) * static_cast<double>(fs_state.f_frsize) < 65536.0)
+                throw OutputError("cannot write '" + final_path + "': " + describe_write_error(ENOSPC) + "; " + what);
+            throw GnuplotError(what);
+        }
+        std::vector<std::string> names;
+        for (const auto& [tmp, final_path] : outputs) {
+            AtomicFile::publish(tmp, final_path);
+            temporaries.erase(std::find(temporaries.begin(), temporaries.end(), tmp));
+            names.push_back(fs::path(final_path).filename().string());
+        }
+        return names;
     }
 };
 
 }  // namespace
 
-void render_run_plots(const PlotInput& input, const std::string& dir) {
-    Renderer r{input, {}, {}, fs::path(dir)};
+std::vector<std::string> render_run_plots(const PlotInput& input, const std::string& dir) {
+    Renderer r(input, fs::path(dir), dir);
     r.data();
     r.arm();
     r.envelope();
@@ -372,16 +514,28 @@ void render_run_plots(const PlotInput& input, const std::string& dir) {
     r.error();
     r.phase();
     r.animation();
-    r.run();
+    return r.run();
 }
 
 void render_envelope_plot(const RobotModel& model, const std::string& png_path) {
     PlotInput input;
     input.model = &model;
-    const fs::path path(png_path);
-    Renderer r{input, {}, {}, path.parent_path().empty() ? fs::path(".") : path.parent_path()};
+    // Refuses a folder or a disk before gnuplot runs. A regular file gets its temporary beside it; a
+    // device, FIFO or standard output ("-") one in a private folder, copied through when complete.
+    const OutputTarget target = OutputTarget::of(png_path);
+    std::optional<ScratchFolder> scratch;
+    std::string work;
+    if (target.kind == OutputTarget::Kind::replace) {
+        work = fs::path(target.resolved).parent_path().string();
+        if (work.empty()) work = ".";
+    } else {
+        scratch.emplace();
+        work = scratch->path;
+    }
+    Renderer r(input, fs::path(work), work);
+    r.single_output = png_path;
     envelope_data(r.s, model);
-    r.envelope(path.filename().string());
+    r.envelope();
     r.run();
 }
 

@@ -4,6 +4,7 @@
 #include <iosfwd>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "scarasim/motion/planner.hpp"
 #include "scarasim/sim/simulation.hpp"
@@ -16,6 +17,16 @@ struct RunOptions {
     bool plots = true;       ///< and the task's output.plots
     bool animate = false;    ///< an animated GIF of the arm as well
     bool quiet = false;      ///< no report on the log stream
+    bool wait_for_folder = true;       ///< wait while another process writes the folder; else fail at once
+    std::ostream* warnings = nullptr;  ///< "scarasim: warning: ..." lines (plots skipped, waiting); none if null
+};
+
+/// What became of the plots: "ok" with the files written, "disabled" (--no-plots, output.plots: false)
+/// or "skipped" with the reason (gnuplot not on PATH or failing, the task invalid, outputs unwritable).
+struct PlotsOutcome {
+    std::string status = "disabled";
+    std::string reason;
+    std::vector<std::string> files;
 };
 
 struct RunResult {
@@ -25,14 +36,22 @@ struct RunResult {
     std::string output_dir;
     std::optional<PlanReport> plan;
     std::optional<SimulationResult> simulation;
+    PlotsOutcome plots;
 };
 
 /// The output folder a task writes to.
 std::string output_dir_of(const Task& task, const std::string& override_dir);
 
 /// Plans, checks and simulates a task and writes its outputs. Never throws for a task that fails:
-/// the result and summary.json say why.
+/// the result and summary.json say why. The folder is locked for the whole run and cleared of earlier
+/// outputs first (summary.json before the rest); summary.json is written last. Throws InputError when
+/// the folder cannot be one (exists and is not a folder), OutputError when it cannot be made or locked.
 RunResult run_task(const Task& task, const RunOptions& options, std::ostream& log);
+
+/// `scarasim run`: loads the task file and runs it, warnings to `warnings`. When the file cannot be
+/// read (or is invalid) and the folder was given (options.output_dir), the folder is cleared and gets
+/// a summary.json that says why; without one, nothing is touched.
+RunResult run_file(const std::string& file, const RunOptions& options, std::ostream& log, std::ostream& warnings);
 
 /// Plans and checks a task without simulating; prints the feasibility report.
 RunResult check_task(const Task& task, std::ostream& log);

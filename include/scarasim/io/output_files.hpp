@@ -1,15 +1,48 @@
-// Writing result files safely: to a temporary name in the same folder, renamed when complete.
+// Writing result files safely. A file is written under a hidden temporary name in the folder it
+// goes to and renamed when complete, so that a reader (or a killed run) never sees half a file; a
+// device, FIFO or standard output is written through instead, never replaced. Write errors are
+// detected at every write and at close, with errno ("disk full" for ENOSPC).
 // CSV numbers in shortest round-trip form, so that identical runs give identical bytes.
 #pragma once
 
 #include <fstream>
 #include <initializer_list>
+#include <optional>
+#include <ostream>
+#include <streambuf>
 #include <string>
 #include <vector>
 
 namespace scarasim {
 
-/// A file written under "<path>.tmp" and renamed to <path> by commit(); removed if never committed.
+/// Where an output path really leads, decided before anything is written:
+/// - "-": standard output, written through;
+/// - a regular file, or a name that does not exist yet: replaced (temporary + rename); a symbolic link
+///   is followed: the file it points to is replaced and the link kept;
+/// - a character device or FIFO (/dev/null, a named pipe): opened and written through, never replaced.
+/// A folder, block device or socket is refused (InputError); so is a path whose folder does not exist.
+struct OutputTarget {
+    enum class Kind { replace, through, standard_output };
+    Kind kind = Kind::replace;
+    std::string path;      ///< as given, for messages
+    std::string resolved;  ///< the file that is written, symbolic links followed ("-" for standard output)
+
+    static OutputTarget of(const std::string& path);
+};
+
+/// A hidden temporary name in `folder` for the output `name`, unique to this process and call:
+/// "<folder>/.<name>.<pid>.<n>.tmp". OutputFolder::clear recognises these of earlier processes.
+std::string temporary_name(const std::string& folder, const std::string& name);
+
+/// The process id in a temporary name that temporary_name made for `name` (`file_name` without folder).
+std::optional<long> temporary_owner(const std::string& file_name, const std::string& name);
+
+/// What an errno means for an output, for messages: "disk full (no space left on device)" for ENOSPC.
+std::string describe_write_error(int errnum);
+
+/// An output file (see OutputTarget) written through stream() or write() and completed by commit();
+/// a temporary that was never committed is removed. Errors are OutputError ("cannot write 'x': disk
+/// full ...") or InputError (a target that cannot be a file).
 class AtomicFile {
 public:
     explicit AtomicFile(std::string path);
@@ -18,13 +51,38 @@ public:
     AtomicFile& operator=(const AtomicFile&) = delete;
 
     std::ostream& stream() { return out_; }
-    void commit();  ///< flushes, checks for write errors and renames; throws std::runtime_error
-    const std::string& path() const { return path_; }
+    void write(const char* data, size_t size);  ///< throws OutputError at the first failed write
+    void commit();  ///< flushes, closes and renames (or closes the device); throws OutputError
+    const std::string& path() const { return target_.path; }
+    bool failed() const { return error_ != 0; }
+
+    /// Moves a finished file that someone else wrote (gnuplot's PNG) to `path` by the rules of
+    /// OutputTarget: renamed when `path` is a regular file in the same folder, copied otherwise.
+    static void publish(const std::string& finished, const std::string& path);
 
 private:
-    std::string path_, temporary_;
-    std::ofstream out_;
+    class Buffer : public std::streambuf {
+    public:
+        explicit Buffer(AtomicFile& file);
+        bool drain();
+    protected:
+        int_type overflow(int_type c) override;
+        std::streamsize xsputn(const char* s, std::streamsize n) override;
+        int sync() override;
+    private:
+        AtomicFile& file_;
+        std::vector<char> space_;
+    };
+    bool write_all(const char* data, size_t size);
+    [[noreturn]] void fail(int errnum) const;
+
+    OutputTarget target_;
+    std::string temporary_;  ///< "" when written through
+    int fd_ = -1;
+    int error_ = 0;  ///< errno of the first failed write
     bool committed_ = false;
+    Buffer buffer_;
+    std::ostream out_;
 };
 
 /// CSV with a header line and rows of doubles.
@@ -39,7 +97,7 @@ private:
     void flush();
     AtomicFile file_;
     size_t columns_;
-    std::string pending_;  ///< rows not yet handed to the stream, in blocks of ~64 KB
+    std::string pending_;  ///< rows not yet handed to the file, in blocks of ~64 KB
 };
 
 /// Minimal JSON writer: objects, arrays, strings (escaped), numbers (shortest form; non-finite as null).
