@@ -15,6 +15,7 @@ add_executable(scarasim_tests
   test_sundials_parts.cpp
   test_cli.cpp
   test_end_to_end.cpp
+  test_output_safety.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main)
 target_compile_definitions(scarasim_tests PRIVATE
