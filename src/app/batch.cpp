@@ -141,7 +141,9 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
         csv.stream() << mine[i] << ',' << csv_text(o.name) << ',' << csv_text(o.file) << ',' << csv_text(o.folder) << ','
                      << o.status << ',' << o.exit_code << ',' << cell(o.duration) << ',' << cell(o.peak_tau1) << ','
                      << cell(o.peak_tau2) << ',' << cell(o.max_e_xy) << ',' << csv_text(o.error) << '\n';
-        err << o.warnings;
+        std::istringstream warnings(o.warnings);  // "scarasim: warning: ..." of the task, named by its file
+        for (std::string line; std::getline(warnings, line);)
+            err << "scarasim batch: " << o.file << ": " << (line.rfind("scarasim: ", 0) == 0 ? line.substr(10) : line) << "\n";
         if (o.exit_code != 0) {
             ++failed;
             err << "scarasim batch: " << o.file << ": " << o.error << "\n";

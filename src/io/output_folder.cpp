@@ -98,50 +98,52 @@ void make_folder(const std::string& path) {
 
 OutputFolder::OutputFolder(std::string path, Wait wait, std::ostream* notices) : path_(std::move(path)) {
     if (path_.empty()) throw InputError("", "the output folder needs a name");
-    // The folder may be replaced (removed, made again) while this process waits: the lock counts only
-    // once the locked folder is still the one at path_.
-    for (int attempt = 0;; ++attempt) {
-        make_folder(path_);
-        fd_ = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-        if (fd_ < 0) {
-            const int e = errno;
-            if (e == ENOTDIR) throw InputError("", in_quotes(path_) + " is not a folder");
-            if (e == ENOENT && attempt < 100) continue;
-            throw OutputError("cannot open the output folder " + in_quotes(path_) + ": " + describe_write_error(e));
-        }
-        int locked_fd = fd_;
-        Locked state = try_lock(fd_, false);
-        if (state == Locked::unsupported) {
-            lock_fd_ = ::open(file(".scarasim.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-            if (lock_fd_ < 0)
-                throw OutputError("cannot lock the output folder " + in_quotes(path_) + ": " + describe_write_error(errno));
-            locked_fd = lock_fd_;
-            state = try_lock(lock_fd_, false);
-            if (state == Locked::unsupported)
-                throw OutputError("cannot lock the output folder " + in_quotes(path_) + ": " + describe_write_error(errno));
-        }
-        if (state == Locked::busy) {
-            const std::string holder = lock_holder(locked_fd);
-            if (wait == Wait::no) {
-                ::close(fd_);
-                fd_ = -1;
-                if (lock_fd_ >= 0) ::close(lock_fd_);
-                lock_fd_ = -1;
-                throw OutputError("the output folder " + in_quotes(path_) + " is in use by another scarasim process" + holder);
-            }
-            if (notices)
-                *notices << "scarasim: waiting for " << in_quotes(path_) << ": another scarasim process" << holder
-                         << " is writing there\n"
-                         << std::flush;
-            if (try_lock(locked_fd, true) != Locked::yes)
-                throw OutputError("cannot lock the output folder " + in_quotes(path_) + ": " + describe_write_error(errno));
-        }
-        if (same_file(fd_, path_)) return;
-        ::close(fd_);
-        fd_ = -1;
+    auto release = [this] {
         if (lock_fd_ >= 0) ::close(lock_fd_);
-        lock_fd_ = -1;
-        if (attempt >= 100) throw OutputError("the output folder " + in_quotes(path_) + " keeps being replaced");
+        if (fd_ >= 0) ::close(fd_);
+        lock_fd_ = fd_ = -1;
+    };
+    auto cannot_lock = [this](int e) {
+        return OutputError("cannot lock the output folder " + in_quotes(path_) + ": " + describe_write_error(e));
+    };
+    try {
+        // The folder may be replaced (removed, made again) while this process waits: the lock counts
+        // only once the locked folder is still the one at path_.
+        for (int attempt = 0;; ++attempt) {
+            make_folder(path_);
+            fd_ = ::open(path_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+            if (fd_ < 0) {
+                const int e = errno;
+                if (e == ENOTDIR) throw InputError("", in_quotes(path_) + " is not a folder");
+                if (e == ENOENT && attempt < 100) continue;
+                throw OutputError("cannot open the output folder " + in_quotes(path_) + ": " + describe_write_error(e));
+            }
+            int locked_fd = fd_;
+            Locked state = try_lock(fd_, false);
+            if (state == Locked::unsupported) {
+                lock_fd_ = ::open(file(".scarasim.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+                if (lock_fd_ < 0) throw cannot_lock(errno);
+                locked_fd = lock_fd_;
+                state = try_lock(lock_fd_, false);
+                if (state == Locked::unsupported) throw cannot_lock(errno);
+            }
+            if (state == Locked::busy) {
+                const std::string holder = lock_holder(locked_fd);
+                if (wait == Wait::no)
+                    throw OutputError("the output folder " + in_quotes(path_) + " is in use by another scarasim process" + holder);
+                if (notices)
+                    *notices << "scarasim: waiting for " << in_quotes(path_) << ": another scarasim process" << holder
+                             << " is writing there\n"
+                             << std::flush;
+                if (try_lock(locked_fd, true) != Locked::yes) throw cannot_lock(errno);
+            }
+            if (same_file(fd_, path_)) return;
+            release();
+            if (attempt >= 100) throw OutputError("the output folder " + in_quotes(path_) + " keeps being replaced");
+        }
+    } catch (...) {
+        release();
+        throw;
     }
 }
 
