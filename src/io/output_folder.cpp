@@ -71,9 +71,10 @@ bool same_file(int fd, const std::string& path) {
     return ::fstat(fd, &a) == 0 && ::stat(path.c_str(), &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino;
 }
 
-bool process_exists(long pid) {
-    if (pid <= 0) return false;
-    if (pid == static_cast<long>(::getpid())) return true;
+// Whether the process that made a temporary may still be writing it. Not this process: it clears a
+// folder it holds before writing anything there, so a temporary of its pid is an earlier process's.
+bool still_writing(long pid) {
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) return false;
     return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
 }
 
@@ -175,7 +176,7 @@ void OutputFolder::clear(const std::vector<std::string>& outputs, const std::vec
         if (entry.size() < 6 || entry[0] != '.') continue;
         for (const std::string& name : names) {
             const auto owner = temporary_owner(entry, name);
-            if (owner && !process_exists(*owner)) {  // a live owner is still writing (scarasim envelope -o)
+            if (owner && !still_writing(*owner)) {  // a live owner may be `scarasim envelope -o` writing here
                 remove(entry);
                 break;
             }
