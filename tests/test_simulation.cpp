@@ -92,17 +92,19 @@ TEST(Simulation, JointLimitStopsTheRunAtTheCrossing) {
     const SimulationResult r = simulate(model, none, q0, Vec2::Zero(), o);
     ASSERT_TRUE(r.limit_event.has_value());
     EXPECT_EQ(r.limit_event->joint, 0);
-    EXPECT_NEAR(r.rows.back().q[0], deg_to_rad(-60.0), 1e-9);
+    // The event is where joint 1 passes its limit by the tolerance.
+    const double passed = deg_to_rad(-60.0) - joint_limit_tolerance(o);
+    EXPECT_NEAR(r.rows.back().q[0], passed, 1e-9);
     EXPECT_LT(r.limit_event->velocity, 0.0);
-    // Reference crossing: bisect the RK4 solution for q1(t) = -60 deg.
+    // Reference crossing: bisect the RK4 solution for q1(t) = -60 deg - tolerance.
     const RobotModel free(test::seed_vertical_arm());
     Vec4 y0;
     y0 << q0, 0.0, 0.0;
     double lo = 0.0, hi = r.limit_event->time + 0.05;
-    ASSERT_LT(rk4_free_motion(free, y0, hi, 20000)[0], deg_to_rad(-60.0));
+    ASSERT_LT(rk4_free_motion(free, y0, hi, 20000)[0], passed);
     for (int i = 0; i < 40; ++i) {
         const double mid = 0.5 * (lo + hi);
-        (rk4_free_motion(free, y0, mid, 20000)[0] > deg_to_rad(-60.0) ? lo : hi) = mid;
+        (rk4_free_motion(free, y0, mid, 20000)[0] > passed ? lo : hi) = mid;
     }
     EXPECT_NEAR(r.limit_event->time, 0.5 * (lo + hi), 1e-7);
     // Rows up to the event are kept, on the output grid.
@@ -110,29 +112,28 @@ TEST(Simulation, JointLimitStopsTheRunAtTheCrossing) {
     EXPECT_DOUBLE_EQ(r.rows[1].t, 0.01);
 }
 
-Task line_task(double payload_unknown) {
-    Task task;
-    task.robot = test::preset_parameters();
-    task.robot.payload = payload_unknown;
-    task.start.xy = Vec2(0.40, 0.0);
-    task.start.elbow = Elbow::righty;
+// A line of the tip from (0.40, 0) to (0.20, 0.40), trapezoid in path speed, planned for `model`.
+Trajectory plan_line(const RobotModel& model) {
+    PoseTarget start;
+    start.xy = Vec2(0.40, 0.0);
+    start.elbow = Elbow::righty;
     MotionSpec line;
-    line.type = "line";
-    line.key = "motion[0]";
+    line.type = MotionType::line;
     line.to.xy = Vec2(0.20, 0.40);
     line.speed = 0.5;
     line.accel = 2.0;
-    task.motion.push_back(line);
-    return task;
+    validate_motion(model, start, {line});
+    return plan_motion(model, resolve_start(model, start), {line});
 }
 
 double track_line(double payload_unknown_to_controller) {
-    const Task task = line_task(payload_unknown_to_controller);
-    const RobotModel plant(task.robot);
-    RobotParameters believed = task.robot;
+    RobotParameters plant_parameters = test::preset_parameters();
+    plant_parameters.payload = payload_unknown_to_controller;
+    const RobotModel plant(plant_parameters);
+    RobotParameters believed = plant_parameters;
     believed.payload = 0.0;
     const RobotModel controller_model(believed);
-    const Trajectory plan = plan_motion(task, plant);
+    const Trajectory plan = plan_line(plant);
     const Controller ct(ControllerKind::computed_torque, controller_model, Vec2(400, 400), Vec2(40, 40), &plan,
                         plan.start_q());
     SimulationOptions o;
@@ -159,8 +160,7 @@ TEST(Simulation, TorqueSaturationIsApplied) {
     RobotParameters p = test::preset_parameters();
     p.max_torque = Vec2(1.0, 0.5);
     const RobotModel model(p);
-    const Task task = line_task(0.0);
-    const Trajectory plan = plan_motion(task, model);
+    const Trajectory plan = plan_line(model);
     const Controller ct(ControllerKind::computed_torque, model, Vec2(400, 400), Vec2(40, 40), &plan, plan.start_q());
     SimulationOptions o;
     o.duration = plan.duration();

@@ -107,9 +107,9 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
                     o.status = status_of(r.exit_code);
                     o.error = r.error;
                     if (r.exit_code == 0 && r.plan) {
-                        o.duration = r.plan->duration;
-                        o.peak_tau1 = r.plan->peak_tau[0];
-                        o.peak_tau2 = r.plan->peak_tau[1];
+                        o.duration = r.plan->metrics.duration;
+                        o.peak_tau1 = r.plan->metrics.peak_tau[0];
+                        o.peak_tau2 = r.plan->metrics.peak_tau[1];
                     }
                     if (r.exit_code == 0 && r.simulation && r.plan) o.max_e_xy = r.simulation->max_e_xy;
                 } catch (...) {

@@ -1,14 +1,73 @@
 #include "scarasim/motion/trajectory.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace scarasim {
 
-CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, Elbow elbow, double s) {
+namespace {
+constexpr double kTurn = 2.0 * kPi;
+constexpr double kMaxTableStep = kPi / 4.0;  // [rad] of theta1 between neighbouring table points
+constexpr int kTableRefinements = 24;
+}  // namespace
+
+PathBranch::PathBranch(const RobotModel& model, const Path& path, Elbow elbow, double start_q1) : elbow_(elbow) {
+    const double length = path.length();
+    auto ik_q1 = [&](double s) { return inverse_kinematics(model, path.at(s).p, elbow).q[0]; };
+    const int n = 64;
+    for (int k = 0; k <= n; ++k) s_.push_back(length * k / n);
+    std::vector<double> raw;
+    for (double s : s_) raw.push_back(ik_q1(s));
+    // Halve where theta1 (modulo a turn) changes too much to tell its turn from its neighbours'.
+    for (int round = 0; round < kTableRefinements; ++round) {
+        std::vector<double> s2, raw2;
+        bool split = false;
+        for (size_t k = 0; k + 1 < s_.size(); ++k) {
+            s2.push_back(s_[k]);
+            raw2.push_back(raw[k]);
+            const double mid = 0.5 * (s_[k] + s_[k + 1]);
+            if (std::abs(wrap_angle(raw[k + 1] - raw[k])) > kMaxTableStep && mid > s_[k] && mid < s_[k + 1]) {
+                s2.push_back(mid);
+                raw2.push_back(ik_q1(mid));
+                split = true;
+            }
+        }
+        s2.push_back(s_.back());
+        raw2.push_back(raw.back());
+        s_.swap(s2);
+        raw.swap(raw2);
+        if (!split) break;
+    }
+    q1_.resize(raw.size());
+    q1_[0] = raw[0] + kTurn * std::round((start_q1 - raw[0]) / kTurn);
+    for (size_t k = 1; k < raw.size(); ++k) q1_[k] = q1_[k - 1] + wrap_angle(raw[k] - raw[k - 1]);
+}
+
+double PathBranch::continuous_q1(double s, double q1) const {
+    if (s_.empty()) return q1;
+    const size_t hi = static_cast<size_t>(std::upper_bound(s_.begin(), s_.end(), s) - s_.begin());
+    double reference;
+    if (hi == 0) reference = q1_.front();
+    else if (hi >= s_.size()) reference = q1_.back();
+    else {
+        const double u = (s - s_[hi - 1]) / (s_[hi] - s_[hi - 1]);
+        reference = q1_[hi - 1] + u * (q1_[hi] - q1_[hi - 1]);
+    }
+    return q1 + kTurn * std::round((reference - q1) / kTurn);
+}
+
+CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, const PathBranch& branch, double s) {
     CartesianJointPoint c;
     c.tip = path.at(s);
-    const IkSolution ik = inverse_kinematics(model, c.tip.p, elbow);
+    IkSolution ik = inverse_kinematics(model, c.tip.p, branch.elbow());
+    const double q1 = branch.continuous_q1(s, ik.q[0]);
+    if (q1 != ik.q[0]) {  // another turn of theta1: its limits decide again
+        ik.q[0] = q1;
+        if (ik.status == IkStatus::ok || ik.status == IkStatus::outside_joint_limit)
+            ik.status = within_joint_limits(model, ik.q) ? IkStatus::ok : IkStatus::outside_joint_limit;
+    }
     c.reachable = ik.ok();
+    c.solvable = ik.status == IkStatus::ok || ik.status == IkStatus::outside_joint_limit;
     c.joint.q = ik.q;
     const JointRates dq = joint_velocity(model, c.joint.q, c.tip.dp);
     const JointRates ddq = joint_acceleration(model, c.joint.q, dq.value, c.tip.ddp);
@@ -18,16 +77,28 @@ CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& p
     return c;
 }
 
-JointPath cartesian_joint_path(const RobotModel& model, const Path& path, Elbow elbow) {
-    return [&model, &path, elbow](double s) { return cartesian_joint_point(model, path, elbow, s).joint; };
+JointPath cartesian_joint_path(const RobotModel& model, const Path& path, const PathBranch& branch) {
+    return [&model, &path, &branch](double s) { return cartesian_joint_point(model, path, branch, s).joint; };
 }
 
 double Segment::duration() const {
     return std::visit([](const auto& m) { return m.scaling.duration(); }, motion);
 }
 
-std::string Segment::label() const {
-    return (key.empty() ? "motion[" + std::to_string(index) + "]" : key) + " (" + type + ")";
+const TimeScaling& Segment::scaling() const {
+    return std::visit([](const auto& m) -> const TimeScaling& { return m.scaling; }, motion);
+}
+
+std::vector<double> Segment::breakpoints() const {
+    std::vector<double> times = scaling().breakpoints();
+    if (const auto* cart = std::get_if<CartesianMotion>(&motion)) {
+        double s = 0.0;
+        const auto& pieces = cart->path.pieces();
+        for (size_t k = 0; k + 1 < pieces.size(); ++k) times.push_back(cart->scaling.time_at(s += piece_length(pieces[k])));
+        std::sort(times.begin(), times.end());
+        times.erase(std::unique(times.begin(), times.end()), times.end());
+    }
+    return times;
 }
 
 Trajectory::Trajectory(const RobotModel& model, Vec2 start_q, std::vector<Segment> segments)
@@ -52,6 +123,7 @@ TrajectorySample Trajectory::sample_segment(size_t index, double tau) const {
         out.q = tau >= joint->scaling.duration() ? joint->q1 : Vec2(joint->q0 + dq * s.s);
         out.qd = dq * s.sd;
         out.qdd = dq * s.sdd;
+        out.reachable = within_joint_limits(model_, out.q);
         out.x = tip_position(model_, out.q);
         const Mat2 j = jacobian(model_, out.q);
         out.xd = j * out.qd;
@@ -60,11 +132,12 @@ TrajectorySample Trajectory::sample_segment(size_t index, double tau) const {
     }
     const auto& cart = std::get<CartesianMotion>(segment.motion);
     const ScalarState s = cart.scaling.at(tau);
-    const CartesianJointPoint c = cartesian_joint_point(model_, cart.path, cart.elbow, s.s);
+    const CartesianJointPoint c = cartesian_joint_point(model_, cart.path, cart.branch, s.s);
     out.x = c.tip.p;
     out.xd = c.tip.dp * s.sd;
     out.xdd = c.tip.ddp * (s.sd * s.sd) + c.tip.dp * s.sdd;
     out.reachable = c.reachable;
+    out.solvable = c.solvable;
     out.damped = c.damped;
     out.q = c.joint.q;
     out.qd = c.joint.dq * s.sd;

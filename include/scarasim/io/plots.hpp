@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "scarasim/core/error.hpp"
+#include "scarasim/motion/plan_check.hpp"
 #include "scarasim/motion/planner.hpp"
 #include "scarasim/sim/simulation.hpp"
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "scarasim/model/kinematics.hpp"
+#include "scarasim/motion/motion_spec.hpp"
 #include "scarasim/motion/path.hpp"
 #include "scarasim/motion/time_optimal.hpp"
 #include "scarasim/motion/time_scaling.hpp"
@@ -19,12 +20,29 @@ struct JointMotion {
     TimeScaling scaling;  ///< distance 1
 };
 
+/// How the arm runs along a path: the elbow it holds, and the turn of theta1. The closed-form IK gives
+/// theta1 modulo a turn; along the path theta1 must run on continuously from the pose it starts at (a
+/// circle around the base turns theta1 past +-180 deg). A table of theta1 at points of the path, close
+/// enough that theta1 turns less than 45 deg between them, picks the turn.
+class PathBranch {
+public:
+    PathBranch(const RobotModel& model, const Path& path, Elbow elbow, double start_q1);
+    Elbow elbow() const { return elbow_; }
+    /// `q1` [rad] (an IK solution at path position s [m]) moved by whole turns to run on continuously.
+    double continuous_q1(double s, double q1) const;
+
+private:
+    Elbow elbow_;
+    std::vector<double> s_, q1_;  ///< path positions [m] and theta1 there [rad]
+};
+
 /// x(t) = path(s(t)); q from closed-form IK with the elbow held, qd = J^-1 xd,
 /// qdd = J^-1 (xdd - Jdot qd), xd = p'(s) sd, xdd = p''(s) sd^2 + p'(s) sdd.
 struct CartesianMotion {
     Path path;
     TimeScaling scaling;  ///< distance = path length [m]
-    Elbow elbow;
+    PathBranch branch;
+    Elbow elbow() const { return branch.elbow(); }
 };
 
 /// A point of the joint-space image of a Cartesian path, with the elbow held:
@@ -33,25 +51,29 @@ struct CartesianMotion {
 struct CartesianJointPoint {
     PathPoint tip;
     JointPathPoint joint;
-    bool reachable = true;  ///< the IK with the held elbow succeeded
+    bool solvable = true;   ///< the IK with the held elbow has a geometric solution (maybe outside the limits)
+    bool reachable = true;  ///< the IK with the held elbow succeeded within the joint limits
     bool damped = false;    ///< damped least squares was needed
 };
-CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, Elbow elbow, double s);
+CartesianJointPoint cartesian_joint_point(const RobotModel& model, const Path& path, const PathBranch& branch, double s);
 
-/// The same as a JointPath for the time-optimal profile; `model` and `path` must outlive it.
-JointPath cartesian_joint_path(const RobotModel& model, const Path& path, Elbow elbow);
+/// The same as a JointPath for the time-optimal profile; `model`, `path` and `branch` must outlive it.
+JointPath cartesian_joint_path(const RobotModel& model, const Path& path, const PathBranch& branch);
 
+/// One segment of a trajectory. A motion entry gives one segment, or one per leg (a polyline or
+/// rectangle that stops at its corners).
 struct Segment {
-    int index = 0;          ///< position in the task's motion list, from 0
-    int line = 0;           ///< line of its definition in the task file (0: unknown)
-    std::string type;       ///< joint, line, arc, dwell, circle, rectangle, polyline, bezier
-    std::string key;        ///< its key as the task file writes it: "motion[2]" or "[motion.3]"
-    double start_time = 0;  ///< [s]
+    int index = 0;                         ///< the entry of the motion list it comes from, from 0
+    MotionType type = MotionType::dwell;  ///< that entry's type
+    double start_time = 0;                 ///< [s]
     std::variant<JointMotion, CartesianMotion> motion;
 
     double duration() const;  ///< [s]
     double end_time() const { return start_time + duration(); }
-    std::string label() const;  ///< "motion[2] (line)", "[motion.3] (line)"
+    const TimeScaling& scaling() const;
+    /// Local times [s], 0 to duration(), between which the motion is smooth: the time scaling's
+    /// breakpoints and, on a path, where one path piece meets the next.
+    std::vector<double> breakpoints() const;
 };
 
 struct TrajectorySample {
@@ -59,7 +81,10 @@ struct TrajectorySample {
     Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();  ///< [rad], [rad/s], [rad/s^2]
     Vec2 x = Vec2::Zero(), xd = Vec2::Zero(), xdd = Vec2::Zero();  ///< tip [m], [m/s], [m/s^2]
     int segment = -1;     ///< index into Trajectory::segments(), -1 before the first
-    bool reachable = true;  ///< false when the IK of a Cartesian sample failed
+    /// q solves the tip point geometrically (false only on a path, where the point is beyond reach or
+    /// inside the inner hole: q is then the nearest pose and the rates mean nothing).
+    bool solvable = true;
+    bool reachable = true;  ///< solvable and within the joint limits
     bool damped = false;    ///< damped least squares was needed (near a singularity)
 };
 
