@@ -18,6 +18,7 @@ add_executable(scarasim_tests
   test_cli.cpp
   test_end_to_end.cpp
   test_hostile_input.cpp
+  test_output_safety.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(scarasim_tests PRIVATE
