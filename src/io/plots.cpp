@@ -1,10 +1,9 @@
 #include "scarasim/io/plots.hpp"
 
 #include <fcntl.h>
-#include <spawn.h>
+#include <gnuplot-iostream.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -158,23 +157,30 @@ void write_script(const std::string& path, const std::string& text) {
     if (::close(fd) != 0 && errno != EINTR) fail(errno);
 }
 
-// Runs `program script` with no input and its output and errors into `log`; returns the wait status.
-// No shell and no pipe: nothing to break when the program is missing or dies early.
-int run_program(const std::string& program, const std::string& script, const std::string& log) {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
-    posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
-    posix_spawn_file_actions_adddup2(&actions, 2, 1);
-    std::string arg0 = "gnuplot", arg1 = script;
-    char* argv[] = {arg0.data(), arg1.data(), nullptr};
-    pid_t pid = 0;
-    const int rc = posix_spawn(&pid, program.c_str(), &actions, nullptr, argv, environ);
-    posix_spawn_file_actions_destroy(&actions);
-    if (rc != 0) throw GnuplotError("cannot start " + program + ": " + std::strerror(rc));
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0)
-        if (errno != EINTR) throw GnuplotError(std::string("waiting for gnuplot failed: ") + std::strerror(errno));
+std::string sh_quote(const std::string& s) {  // a POSIX shell word
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+// Runs gnuplot through gnuplot-iostream on the script file (gnuplot reads a pipe line by line and
+// slowly: the pipe only says `load`), with its output and errors in `log`; returns its exit status
+// (-1 when it never reported one). The shell appends gnuplot's status to the log and exits 0 itself, so
+// that gnuplot-iostream's pclose succeeds (it would print "pclose returned error"), and it reads the
+// pipe to its end after gnuplot stops, so that writing to it never meets a closed pipe.
+constexpr const char* kStatusMark = "scarasim: gnuplot exit status ";
+int run_gnuplot(const std::string& program, const std::string& script, const std::string& log) {
+    {
+        Gnuplot gp(sh_quote(program) + " >" + sh_quote(log) + " 2>&1; echo \"" + kStatusMark + "$?\" >>" + sh_quote(log) +
+                   "; cat >/dev/null");
+        gp << "load " << gp_quote(script) << "\n";
+        gp.flush();
+    }  // waits for the shell
+    std::ifstream in(log);
+    std::string line;
+    int status = -1;
+    while (std::getline(in, line))
+        if (line.rfind(kStatusMark, 0) == 0) status = std::atoi(line.c_str() + std::strlen(kStatusMark));
     return status;
 }
 
@@ -466,18 +472,20 @@ struct Renderer {
         const std::string script = temporary("plots.gp"), log = temporary("gnuplot.log");
         s << "set output\nprint 'scarasim: done'\n";
         write_script(script, s.str());
-        const int status = run_program(gnuplot, script, log);
+        const int status = run_gnuplot(gnuplot, script, log);
         std::ifstream in_log(log);
         std::string line, problems;
         int shown = 0;
         bool done = false;
         while (std::getline(in_log, line)) {
             if (line == "scarasim: done") done = true;
+            else if (line.rfind(kStatusMark, 0) == 0) continue;
             else if (is_gnuplot_error(line) && shown++ < 3) problems += (problems.empty() ? "" : "; ") + trimmed(line);
         }
-        if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-            const std::string how = WIFEXITED(status) ? "exited with status " + std::to_string(WEXITSTATUS(status))
-                                                      : "was killed by signal " + std::to_string(WTERMSIG(status));
+        if (status != 0) {
+            const std::string how = status < 0     ? "did not report how it ended"
+                                    : status > 128 ? "was killed by signal " + std::to_string(status - 128)
+                                                   : "exited with status " + std::to_string(status);
             throw GnuplotError("gnuplot " + how + (problems.empty() ? "" : ": " + problems));
         }
         if (!problems.empty()) throw GnuplotError("gnuplot failed: " + problems);
