@@ -5,7 +5,10 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
+
+#include <unistd.h>
 
 #include "scarasim/app/run.hpp"
 #include "scarasim/io/task_file.hpp"
@@ -15,6 +18,8 @@
 
 namespace scarasim {
 namespace {
+
+namespace fs = std::filesystem;
 
 Task yaml_task(const std::string& text) { return parse_task(text, "t.yaml", TaskFormat::yaml); }
 
@@ -272,6 +277,40 @@ TEST(PlanCheck, ASingularMassMatrixIsAnInputError) {
         EXPECT_NE(std::string(e.what()).find("t.yaml:3: robot.links: the mass matrix M(q) is singular"), std::string::npos)
             << e.what();
     }
+}
+
+}  // namespace
+}  // namespace scarasim
+
+namespace scarasim {
+namespace {
+
+// What check calls feasible, a run with an exact-model controller carries out without hitting a joint
+// limit: plans that run exactly to the limits, forth and back, under feedforward and computed torque.
+TEST(PlanCheck, FeasiblePlansRunWithoutJointLimitEvents) {
+    const char* motions[] = {
+        "start: {q: [0, 90]}\nmotion:\n  - {type: joint, to: {q: [140, 150]}, duration: 0.8}\n"
+        "  - {type: joint, to: {q: [-140, -150]}, duration: 1.5}\n  - {type: joint, to: {q: [140, 150]}, duration: 1.5}\n",
+        "robot: {max_torque: [60, 25], max_acceleration: [6000, 12000]}\nstart: {q: [-140, 0]}\nmotion:\n"
+        "  - {type: joint, to: {q: [140, 150]}, profile: time_optimal}\n  - {type: joint, to: {q: [-140, -150]}, profile: time_optimal}\n",
+    };
+    const fs::path dir = fs::temp_directory_path() / ("scarasim-limits-" + std::to_string(::getpid()));
+    for (const char* motion : motions)
+        for (const char* controller : {"feedforward", "computed_torque"}) {
+            SCOPED_TRACE(std::string(controller) + "\n" + motion);
+            const Task task = yaml_task(std::string(motion) + "simulate: {controller: " + controller + "}\n");
+            ASSERT_TRUE(plan_task(task, RobotModel(task.robot)).report.feasible());
+            RunOptions options;
+            options.output_dir = dir.string();
+            options.plots = false;
+            options.quiet = true;
+            std::ostringstream log;
+            const RunResult r = run_task(task, options, log);
+            EXPECT_EQ(r.exit_code, 0) << r.error;
+            ASSERT_TRUE(r.simulation);
+            EXPECT_FALSE(r.simulation->limit_event);
+        }
+    fs::remove_all(dir);
 }
 
 }  // namespace
