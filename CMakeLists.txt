@@ -14,7 +14,8 @@ option(SCARASIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SCARASIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only): the library with -fsanitize=fuzzer-no-link,address,undefined" OFF)
 option(SCARASIM_STATIC_DEPS "Link SUNDIALS, yaml-cpp, inih, Boost and the C++ runtime statically where their archives exist, into a non-PIE executable (start-up: 4.5 -> 3.0 ms a run)" ON)
 
-add_compile_options(-Wall -Wextra)
+# Sanitizer and fuzzing instrumentation must reach every translation unit alike; warnings are per target
+# (scarasim_warnings below).
 if(SCARASIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
@@ -42,72 +43,120 @@ find_package(Boost REQUIRED COMPONENTS iostreams filesystem system)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
-set(SCARASIM_DEPS SUNDIALS::cvode_shared yaml-cpp PkgConfig::INIH)
+set(SCARASIM_SUNDIALS SUNDIALS::cvode_shared)
+set(SCARASIM_YAML_INI yaml-cpp PkgConfig::INIH)
 if(SCARASIM_STATIC_DEPS)
   find_library(YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
   find_library(INIH_ARCHIVE NAMES libinih.a)
   if(TARGET SUNDIALS::cvode_static AND YAML_CPP_ARCHIVE AND INIH_ARCHIVE)
-    set(SCARASIM_DEPS SUNDIALS::cvode_static ${YAML_CPP_ARCHIVE} ${INIH_ARCHIVE})
+    set(SCARASIM_SUNDIALS SUNDIALS::cvode_static)
+    set(SCARASIM_YAML_INI ${YAML_CPP_ARCHIVE} ${INIH_ARCHIVE})
   else()
     message(STATUS "static archives not all found: linking SUNDIALS, yaml-cpp and inih dynamically")
   endif()
 endif()
 
+include(GNUInstallDirs)
 configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/scarasim/version.hpp @ONLY)
-
-# The library that the CLI, the tests and the benchmarks link, one folder a layer (see README "Architecture").
-add_library(scarasim_lib STATIC
-  src/core/types.cpp
-  src/core/error.cpp
-  src/model/robot_model.cpp
-  src/model/presets.cpp
-  src/model/kinematics.cpp
-  src/model/dynamics.cpp
-  src/model/workspace.cpp
-  src/motion/time_scaling.cpp
-  src/motion/time_optimal.cpp
-  src/motion/path.cpp
-  src/motion/trajectory.cpp
-  src/motion/motion_spec.cpp
-  src/motion/motion_geometry.cpp
-  src/motion/continuous_scan.cpp
-  src/motion/planner.cpp
-  src/motion/plan_check.cpp
-  src/sim/cvode_integrator.cpp
-  src/sim/small_dense_solver.cpp
-  src/sim/small_vector_operations.cpp
-  src/sim/controller.cpp
-  src/sim/simulation.cpp
-  src/io/task.cpp
-  src/io/input_file.cpp
-  src/io/config_tree.cpp
-  src/io/task_file.cpp
-  src/io/output_files.cpp
-  src/io/output_folder.cpp
-  src/io/plots.cpp
-  src/app/run.cpp
-  src/app/batch.cpp
-  src/app/compare.cpp
-)
-target_include_directories(scarasim_lib PUBLIC include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 find_package(Threads REQUIRED)
-target_link_libraries(scarasim_lib PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE ${SCARASIM_DEPS} Boost::iostreams Boost::filesystem Boost::system)
-target_include_directories(scarasim_lib PRIVATE ${INIH_INCLUDE_DIRS})
-set_target_properties(scarasim_lib PROPERTIES OUTPUT_NAME scarasim)
+
+# ---------------------------------------------------------------- the layers
+# One library a layer, each linking only the layers below it:
+#   core <- model <- motion <- sim <- io <- app      (README "Architecture")
+# A layer is compiled against an include root that holds only its own headers and those of the layers
+# below (symbolic links into include/scarasim/, made here), so an upward #include does not compile.
+set(SCARASIM_LAYERS core model motion sim io app)
+set(SCARASIM_LAYER_ROOTS ${CMAKE_CURRENT_BINARY_DIR}/layer-include)
+
+add_library(scarasim_warnings INTERFACE)
+target_compile_options(scarasim_warnings INTERFACE -Wall -Wextra)
+
+set(below "")
+foreach(layer IN LISTS SCARASIM_LAYERS)
+  list(APPEND below ${layer})
+  set(root ${SCARASIM_LAYER_ROOTS}/${layer})
+  file(MAKE_DIRECTORY ${root}/scarasim)
+  foreach(visible IN LISTS below)
+    if(NOT EXISTS ${root}/scarasim/${visible})
+      file(CREATE_LINK ${PROJECT_SOURCE_DIR}/include/scarasim/${visible} ${root}/scarasim/${visible} SYMBOLIC)
+    endif()
+  endforeach()
+endforeach()
+
+# scarasim_layer(NAME SOURCES... [PUBLIC deps...] [PRIVATE deps...])
+function(scarasim_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;PUBLIC;PRIVATE" ${ARGN})
+  add_library(scarasim_${name} STATIC ${L_SOURCES})
+  add_library(scarasim::${name} ALIAS scarasim_${name})
+  set_target_properties(scarasim_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME scarasim_${name})
+  target_compile_features(scarasim_${name} PUBLIC cxx_std_17)
+  target_include_directories(scarasim_${name} PUBLIC
+    $<BUILD_INTERFACE:${SCARASIM_LAYER_ROOTS}/${name}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(scarasim_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} $<BUILD_INTERFACE:scarasim_warnings>)
+endfunction()
+
+scarasim_layer(core
+  SOURCES src/core/types.cpp src/core/error.cpp
+  PUBLIC Eigen3::Eigen)
+target_include_directories(scarasim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
+scarasim_layer(model
+  SOURCES src/model/robot_model.cpp src/model/presets.cpp src/model/kinematics.cpp src/model/dynamics.cpp
+          src/model/workspace.cpp
+  PUBLIC scarasim_core)
+scarasim_layer(motion
+  SOURCES src/motion/time_scaling.cpp src/motion/time_optimal.cpp src/motion/path.cpp src/motion/trajectory.cpp
+          src/motion/motion_spec.cpp src/motion/motion_geometry.cpp src/motion/continuous_scan.cpp
+          src/motion/planner.cpp src/motion/plan_check.cpp
+  PUBLIC scarasim_model)
+scarasim_layer(sim
+  SOURCES src/sim/cvode_integrator.cpp src/sim/small_dense_solver.cpp src/sim/small_vector_operations.cpp
+          src/sim/controller.cpp src/sim/simulation.cpp
+  PUBLIC scarasim_motion
+  PRIVATE ${SCARASIM_SUNDIALS})
+scarasim_layer(io
+  SOURCES src/io/task.cpp src/io/input_file.cpp src/io/config_tree.cpp src/io/task_file.cpp src/io/output_files.cpp
+          src/io/output_folder.cpp src/io/plots.cpp
+  PUBLIC scarasim_sim
+  PRIVATE ${SCARASIM_YAML_INI} Boost::iostreams Boost::filesystem Boost::system)
+target_include_directories(scarasim_io PRIVATE ${INIH_INCLUDE_DIRS})
+scarasim_layer(app
+  SOURCES src/app/run.cpp src/app/batch.cpp src/app/compare.cpp
+  PUBLIC scarasim_io Threads::Threads)
+
+# The whole library in one target, for programs built on it (tests, benchmarks, consumers).
+add_library(scarasim_library INTERFACE)
+add_library(scarasim::scarasim ALIAS scarasim_library)
+set_target_properties(scarasim_library PROPERTIES EXPORT_NAME scarasim)
+target_link_libraries(scarasim_library INTERFACE scarasim_app)
 
 # The command line (CLI11) belongs to the executable; the tests link it to drive run_cli in-process.
 add_library(scarasim_cli STATIC src/cli/cli.cpp)
 target_include_directories(scarasim_cli PUBLIC src/cli)
-target_link_libraries(scarasim_cli PUBLIC scarasim_lib PRIVATE CLI11::CLI11)
+target_link_libraries(scarasim_cli PUBLIC scarasim_app PRIVATE CLI11::CLI11 scarasim_warnings)
 
 add_executable(scarasim src/cli/main.cpp)
-target_link_libraries(scarasim PRIVATE scarasim_cli)
+target_link_libraries(scarasim PRIVATE scarasim_cli scarasim_warnings)
 # Start-up is paid by every run of a sweep: a position-dependent executable with libstdc++ and libgcc
 # linked in has no symbols to look up and no relocations to apply when it is loaded.
 if(SCARASIM_STATIC_DEPS AND NOT SCARASIM_SANITIZE AND NOT SCARASIM_FUZZ)
   target_link_options(scarasim PRIVATE -no-pie -static-libstdc++ -static-libgcc)
 endif()
+
+# ---------------------------------------------------------------- install: cmake --install BUILD [--prefix P]
+include(CMakePackageConfigHelpers)
+set(SCARASIM_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/scarasim)
+install(TARGETS scarasim_core scarasim_model scarasim_motion scarasim_sim scarasim_io scarasim_app scarasim_library
+        EXPORT scarasimTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS scarasim EXPORT scarasimTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/scarasim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/scarasim/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/scarasim)
+install(EXPORT scarasimTargets NAMESPACE scarasim:: DESTINATION ${SCARASIM_CMAKE_DIR})
+set_target_properties(scarasim PROPERTIES EXPORT_NAME cli)
+configure_package_config_file(cmake/scarasimConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/scarasimConfig.cmake
+                              INSTALL_DESTINATION ${SCARASIM_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/scarasimConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scarasimConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/scarasimConfigVersion.cmake
+        DESTINATION ${SCARASIM_CMAKE_DIR})
 
 if(SCARASIM_BUILD_TESTS)
   enable_testing()

@@ -20,8 +20,12 @@ add_executable(scarasim_tests
   test_hostile_input.cpp
   test_output_safety.cpp
 )
-target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json scarasim_warnings)
 target_compile_definitions(scarasim_tests PRIVATE
   SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARASIM_BINARY="$<TARGET_FILE:scarasim>")
 add_dependencies(scarasim_tests scarasim)
 gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60)
+
+# The installed package: find_package(scarasim) from a consumer project, against an install prefix.
+add_test(NAME InstalledPackage.AConsumerProjectFindsAndUsesIt
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
