@@ -113,13 +113,8 @@ void BM_SimulateFreeSwing10s(benchmark::State& s) {
     const Task task = load_task(SCARASIM_SOURCE_DIR "/configs/free_swing.yaml");
     const RobotModel model(task.robot);
     const Controller none(ControllerKind::none, model, Vec2::Zero(), Vec2::Zero(), nullptr, Vec2::Zero());
-    SimulationOptions options;
+    SimulationOptions options = task.simulate.integration;
     options.duration = *task.simulate.duration;
-    options.rate = task.simulate.rate;
-    options.rtol = task.simulate.rtol;
-    options.atol = task.simulate.atol;
-    options.method = task.simulate.method == IntegratorMethod::adams ? CvodeIntegrator::Method::adams
-                                                                     : CvodeIntegrator::Method::bdf;
     const Vec2 start = resolve_start(model, task.start);
     long steps = 0;
     for (auto _ : s) {

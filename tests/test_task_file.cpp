@@ -48,7 +48,7 @@ TEST(TaskFile, IniTwinGivesTheSameTask) {
         EXPECT_EQ(i.motion[k].speed, y.motion[k].speed);
         EXPECT_EQ(i.motion[k].profile, y.motion[k].profile);
     }
-    EXPECT_EQ(i.simulate.rtol, y.simulate.rtol);
+    EXPECT_EQ(i.simulate.integration.rtol, y.simulate.integration.rtol);
     EXPECT_EQ(i.simulate.kd, y.simulate.kd);
     EXPECT_EQ(i.line_of("motion[1].speed"), 23);
     EXPECT_EQ(i.line_of("motion[1]"), 20);  // the [motion.2] header

@@ -149,7 +149,7 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
         const SimulationResult& s = *result.simulation;
         j.begin_object("simulation")
             .value("controller", to_string(controller->kind()))
-            .value("method", sim_options->method == CvodeIntegrator::Method::bdf ? "bdf" : "adams")
+            .value("method", to_string(sim_options->method))
             .value("rtol", sim_options->rtol)
             .value("atol", sim_options->atol)
             .value("duration", sim_options->duration)
@@ -232,11 +232,11 @@ TaskPlan plan_task(const Task& task, const RobotModel& model) {
     p.start_q = task.in_file([&] { return resolve_start(model, task.start); });
     if (task.motion.empty()) return p;
     p.trajectory = task.in_file([&] { return plan_motion(model, p.start_q, task.motion); });
-    const double rows = p.trajectory->duration() * task.simulate.rate;
+    const double rows = p.trajectory->duration() * task.simulate.integration.rate;
     if (rows > kMaxOutputRows)
         throw task.error("simulate.rate", "the plan lasts " + format_significant(p.trajectory->duration()) + " s: at this rate " +
                                               format_significant(rows) + " rows, more than " + format_number(kMaxOutputRows));
-    p.rows = sample_plan(*p.trajectory, model, task.simulate.rate);
+    p.rows = sample_plan(*p.trajectory, model, task.simulate.integration.rate);
     p.report = check_plan(*p.trajectory, model);
     return p;
 }
@@ -322,14 +322,10 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
                 throw task.locate(TaskFailure("simulate.initial.q", "the initial joint angles are outside the joint limits"));
             controller.emplace(task.simulate.controller, controller_model, task.simulate.kp, task.simulate.kd,
                                planned.trajectory ? &*planned.trajectory : nullptr, planned.start_q);
+            sim_options = task.simulate.integration;
             sim_options.duration = task.simulate.duration.value_or(planned.trajectory ? planned.trajectory->duration() : 0.0);
             if (!(sim_options.duration > 0.0))
                 throw task.error("simulate.duration", "the plan has zero duration; give simulate.duration [s]");
-            sim_options.rate = task.simulate.rate;
-            sim_options.rtol = task.simulate.rtol;
-            sim_options.atol = task.simulate.atol;
-            sim_options.method = task.simulate.method == IntegratorMethod::bdf ? CvodeIntegrator::Method::bdf
-                                                                               : CvodeIntegrator::Method::adams;
             result.simulation = simulate(model, *controller, q0, qd0, sim_options);
             const SimulationResult& sim = *result.simulation;
             write_sim_csv(folder.file("sim.csv"), sim, planned.trajectory.has_value());

@@ -414,7 +414,7 @@ struct Renderer {
             if (!optimal) continue;
             any = true;
             for (const PhasePoint& p : optimal->phase()) {
-                const int code = p.binding.rfind("torque", 0) == 0 ? 1 : p.binding.rfind("velocity", 0) == 0 ? 2 : 3;
+                const int code = p.binding.kind == LimitKind::torque ? 1 : p.binding.kind == LimitKind::velocity ? 2 : 3;
                 auto finite = [](double v) { return std::isfinite(v) ? v : NAN; };
                 d << Num{offset + p.s} << ' ' << Num{p.sd} << ' ' << Num{finite(p.sd_velocity)} << ' '
                   << Num{finite(p.sd_dynamic)} << ' ' << Num{p.sd_controllable} << ' ' << code << '\n';

@@ -22,11 +22,6 @@ using Kind = ConfigNode::Kind;
 constexpr double kLargestNumber = 1.0e12;
 
 inline constexpr NameTable<bool, 2> kDirectionNames{{{false, "ccw"}, {true, "cw"}}};
-inline constexpr NameTable<ControllerKind, 4> kControllerNames{{{ControllerKind::none, "none"},
-                                                               {ControllerKind::feedforward, "feedforward"},
-                                                               {ControllerKind::pd, "pd"},
-                                                               {ControllerKind::computed_torque, "computed_torque"}}};
-inline constexpr NameTable<IntegratorMethod, 2> kMethodNames{{{IntegratorMethod::bdf, "bdf"}, {IntegratorMethod::adams, "adams"}}};
 
 // The keys of a motion entry besides its type.
 std::vector<std::string> motion_keys(MotionType type) {
@@ -335,15 +330,17 @@ void Reader::simulate(const ConfigNode& n) {
     }
     if (auto* v = n.find("duration")) s.duration = positive(*v, "simulate.duration", "s");
     if (auto* v = n.find("rate")) {
-        s.rate = positive(*v, "simulate.rate", "1/s");
-        if (s.rate > 1e6) fail(*v, "simulate.rate", format_number(s.rate) + " rows per second is more than 1e6");
+        s.integration.rate = positive(*v, "simulate.rate", "1/s");
+        if (s.integration.rate > 1e6)
+            fail(*v, "simulate.rate", format_number(s.integration.rate) + " rows per second is more than 1e6");
     }
     if (auto* v = n.find("rtol")) {
-        s.rtol = positive(*v, "simulate.rtol", "");
-        if (s.rtol >= 1.0 || s.rtol < 1e-15) fail(*v, "simulate.rtol", format_number(s.rtol) + " is outside [1e-15, 1)");
+        s.integration.rtol = positive(*v, "simulate.rtol", "");
+        if (s.integration.rtol >= 1.0 || s.integration.rtol < 1e-15)
+            fail(*v, "simulate.rtol", format_number(s.integration.rtol) + " is outside [1e-15, 1)");
     }
-    if (auto* v = n.find("atol")) s.atol = positive(*v, "simulate.atol", "");
-    if (auto* v = n.find("method")) s.method = choice(*v, "simulate.method", kMethodNames);
+    if (auto* v = n.find("atol")) s.integration.atol = positive(*v, "simulate.atol", "");
+    if (auto* v = n.find("method")) s.integration.method = choice(*v, "simulate.method", kIntegrationMethodNames);
     if (auto* i = n.find("initial")) {
         keys(*i, "simulate.initial", {"q", "qd"});
         if (auto* v = i->find("q")) s.initial_q = deg_to_rad(vec2(*v, "simulate.initial.q", "deg"));
@@ -421,7 +418,7 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
     if (task.simulate.controller == ControllerKind::none && !task.simulate.duration)
         throw InputError("simulate.duration", "missing; controller none needs a simulation duration [s]", file,
                          task.line_of("simulate"));
-    const double rows = task.simulate.duration.value_or(0.0) * task.simulate.rate;
+    const double rows = task.simulate.duration.value_or(0.0) * task.simulate.integration.rate;
     if (rows > kMaxOutputRows)
         throw InputError("simulate.rate", "duration x rate = " + format_significant(rows) + " rows is more than " +
                                               format_number(kMaxOutputRows), file, task.line_of("simulate.rate"));

@@ -33,16 +33,6 @@ Mat4 forward_kinematics_dh(const RobotModel& model, const Vec2& q) {
     return dh_transform(model.l1(), 0.0, 0.0, q[0]) * dh_transform(model.l2(), 0.0, 0.0, q[1]);
 }
 
-const char* to_string(IkStatus status) {
-    switch (status) {
-        case IkStatus::ok: return "ok";
-        case IkStatus::beyond_reach: return "beyond reach";
-        case IkStatus::inside_inner_hole: return "inside inner hole";
-        case IkStatus::outside_joint_limit: return "outside joint limit";
-    }
-    return "?";
-}
-
 std::string IkSolution::describe() const {
     if (status != IkStatus::outside_joint_limit) return to_string(status);
     std::ostringstream out;

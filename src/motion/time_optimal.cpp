@@ -146,8 +146,7 @@ Interval feasible_u(const ConstraintSet<Capacity>& pc, double x) {
 // acceleration (in that order on ties), and which.
 struct LimitUse {
     double ratio = -1.0;
-    const char* kind = "";
-    int joint = -1;
+    BindingLimit limit;
 };
 
 // The largest |value| / limit over the scanned motion, for torque, velocity and acceleration: each
@@ -172,16 +171,16 @@ double largest_limit_ratio(const RobotModel& model, const ContinuousScan& scan) 
 LimitUse most_used_limit(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
     const RobotParameters& p = model.parameters();
     LimitUse use;
-    auto consider = [&](const std::optional<Vec2>& limit, const Vec2& value, const char* kind) {
+    auto consider = [&](const std::optional<Vec2>& limit, const Vec2& value, LimitKind kind) {
         if (!limit) return;
         for (int j = 0; j < 2; ++j) {
             const double r = std::abs(value[j]) / (*limit)[j];
-            if (r > use.ratio) use = {r, kind, j};
+            if (r > use.ratio) use = {r, {kind, j}};
         }
     };
-    if (p.max_torque) consider(p.max_torque, inverse_dynamics(model, q, qd, qdd), "torque");
-    consider(p.max_velocity, qd, "velocity");
-    consider(p.max_acceleration, qdd, "acceleration");
+    if (p.max_torque) consider(p.max_torque, inverse_dynamics(model, q, qd, qdd), LimitKind::torque);
+    consider(p.max_velocity, qd, LimitKind::velocity);
+    consider(p.max_acceleration, qdd, LimitKind::acceleration);
     return use;
 }
 
@@ -322,8 +321,7 @@ void TimeOptimalProfile::solve(const RobotModel& model, const JointPath& path, c
                 if (jp.dq[j] != 0.0) ph.sd_velocity = std::min(ph.sd_velocity, (*rp.max_velocity)[j] * scale / std::abs(jp.dq[j]));
         ph.sd_dynamic = std::sqrt(std::max(own[i].hi, 0.0));
         ph.sd_controllable = std::sqrt(std::max(k[i].hi, 0.0));
-        const LimitUse use = most_used_limit(model, jp.q, jp.dq * ph.sd, jp.dq * u_[i] + jp.ddq * x_[i]);
-        if (use.joint >= 0) ph.binding = std::string(use.kind) + " " + std::to_string(use.joint + 1);
+        ph.binding = most_used_limit(model, jp.q, jp.dq * ph.sd, jp.dq * u_[i] + jp.ddq * x_[i]).limit;
     }
 }
 

@@ -4,16 +4,6 @@
 
 namespace scarasim {
 
-const char* to_string(ControllerKind kind) {
-    switch (kind) {
-        case ControllerKind::none: return "none";
-        case ControllerKind::feedforward: return "feedforward";
-        case ControllerKind::pd: return "pd";
-        case ControllerKind::computed_torque: return "computed_torque";
-    }
-    return "?";
-}
-
 Controller::Controller(ControllerKind kind, const RobotModel& model, Vec2 kp, Vec2 kd, const Trajectory* reference,
                        Vec2 rest_q)
     : kind_(kind), model_(model), kp_(kp), kd_(kd), reference_(reference), rest_q_(rest_q) {}

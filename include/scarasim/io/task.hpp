@@ -12,6 +12,7 @@
 #include "scarasim/motion/motion_spec.hpp"
 #include "scarasim/motion/plan_check.hpp"
 #include "scarasim/sim/controller.hpp"
+#include "scarasim/sim/simulation.hpp"
 
 namespace scarasim {
 
@@ -20,17 +21,13 @@ enum class TaskFormat { yaml, ini };
 /// The most rows a plan or simulation may have (about 600 MB of CSV).
 constexpr double kMaxOutputRows = 2.0e6;
 
-enum class IntegratorMethod { bdf, adams };
-
 struct SimulateSpec {
     ControllerKind controller = ControllerKind::computed_torque;
     Vec2 kp = Vec2(400.0, 400.0);  ///< [1/s^2] (computed torque) or [N m/rad] (pd)
     Vec2 kd = Vec2(40.0, 40.0);    ///< [1/s] (computed torque) or [N m s/rad] (pd)
     std::optional<double> duration;  ///< [s]; default: the plan's
-    double rate = 1000.0;            ///< output rows per second [1/s]
-    double rtol = 1.0e-8;
-    double atol = 1.0e-10;
-    IntegratorMethod method = IntegratorMethod::bdf;
+    /// Output rate, tolerances and method; its duration is set from `duration` or the plan when run.
+    SimulationOptions integration;
     std::optional<Vec2> initial_q;   ///< [rad]; default: the start pose
     std::optional<Vec2> initial_qd;  ///< [rad/s]; default: the start velocity
     /// Robot the controller believes in (e.g. without the payload); default: the plant itself.

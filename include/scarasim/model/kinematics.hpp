@@ -37,7 +37,11 @@ enum class IkStatus {
     inside_inner_hole,    ///< |p| < |L1 - L2|
     outside_joint_limit,  ///< geometrically solvable, but a joint is beyond its limit
 };
-const char* to_string(IkStatus status);
+inline constexpr NameTable<IkStatus, 4> kIkStatusNames{{{IkStatus::ok, "ok"},
+                                                       {IkStatus::beyond_reach, "beyond reach"},
+                                                       {IkStatus::inside_inner_hole, "inside inner hole"},
+                                                       {IkStatus::outside_joint_limit, "outside joint limit"}}};
+inline const char* to_string(IkStatus status) { return name_in(kIkStatusNames, status); }
 
 struct IkSolution {
     Elbow elbow = Elbow::righty;

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "scarasim/core/enum_names.hpp"
 #include "scarasim/model/robot_model.hpp"
 #include "scarasim/motion/scalar_state.hpp"
 
@@ -38,6 +39,20 @@ struct TimeOptimalOptions {
     std::vector<double> breakpoints;
 };
 
+/// The limits a time-optimal profile is held to.
+enum class LimitKind { none, torque, velocity, acceleration };
+inline constexpr NameTable<LimitKind, 4> kLimitKindNames{{{LimitKind::none, "none"},
+                                                         {LimitKind::torque, "torque"},
+                                                         {LimitKind::velocity, "velocity"},
+                                                         {LimitKind::acceleration, "acceleration"}}};
+inline const char* to_string(LimitKind kind) { return name_in(kLimitKindNames, kind); }
+
+/// A limit of one joint (joint -1 with LimitKind::none: no limit is near).
+struct BindingLimit {
+    LimitKind kind = LimitKind::none;
+    int joint = -1;  ///< 0 or 1
+};
+
 /// One grid point of the phase plane (path speed against path position) with its limit curves.
 struct PhasePoint {
     double s;                ///< [path unit]
@@ -45,7 +60,7 @@ struct PhasePoint {
     double sd_velocity;      ///< the joint-velocity limit curve (inf where none)
     double sd_dynamic;       ///< the largest speed at which torque and acceleration limits leave some u
     double sd_controllable;  ///< the largest speed from which the end can still be reached
-    std::string binding;     ///< the limit closest to active there: "torque 1", "velocity 2", ...
+    BindingLimit binding;    ///< the limit closest to active there
 };
 
 class TimeOptimalProfile {

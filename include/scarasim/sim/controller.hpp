@@ -4,12 +4,17 @@
 
 #include <optional>
 
+#include "scarasim/core/enum_names.hpp"
 #include "scarasim/motion/trajectory.hpp"
 
 namespace scarasim {
 
 enum class ControllerKind { none, feedforward, pd, computed_torque };
-const char* to_string(ControllerKind kind);
+inline constexpr NameTable<ControllerKind, 4> kControllerNames{{{ControllerKind::none, "none"},
+                                                               {ControllerKind::feedforward, "feedforward"},
+                                                               {ControllerKind::pd, "pd"},
+                                                               {ControllerKind::computed_torque, "computed_torque"}}};
+inline const char* to_string(ControllerKind kind) { return name_in(kControllerNames, kind); }
 
 class Controller {
 public:

@@ -4,6 +4,8 @@
 #include <memory>
 #include <string>
 
+#include "scarasim/core/enum_names.hpp"
+
 namespace scarasim {
 
 /// The ODE a CvodeIntegrator integrates. Implementations must not allocate in rhs() or roots().
@@ -26,9 +28,15 @@ struct IntegratorStats {
     long nonlinear_failures = 0;
 };
 
+/// BDF (stiff) or Adams–Moulton (non-stiff, e.g. free motion).
+enum class IntegrationMethod { bdf, adams };
+inline constexpr NameTable<IntegrationMethod, 2> kIntegrationMethodNames{
+    {{IntegrationMethod::bdf, "bdf"}, {IntegrationMethod::adams, "adams"}}};
+inline const char* to_string(IntegrationMethod method) { return name_in(kIntegrationMethodNames, method); }
+
 class CvodeIntegrator {
 public:
-    enum class Method { bdf, adams };
+    using Method = IntegrationMethod;
 
     /// BDF (stiff) or Adams–Moulton, Newton iteration with a dense linear solver and CVODE's
     /// difference-quotient Jacobian; scalar tolerances.

@@ -40,7 +40,7 @@ struct SimulationOptions {
     double rate = 1000.0;   ///< output rows per second [1/s]
     double rtol = 1.0e-8;
     double atol = 1.0e-10;
-    CvodeIntegrator::Method method = CvodeIntegrator::Method::bdf;
+    IntegrationMethod method = IntegrationMethod::bdf;
     bool stop_at_joint_limits = true;
     /// A joint limit stops the run where a joint passes it by more than this [rad]. Default
     /// max(1e-6 rad, 100 rtol): far below any encoder's resolution, and above the integration error of
