@@ -114,7 +114,8 @@ scarasim_layer(sim
   PUBLIC scarasim_motion
   PRIVATE ${SCARASIM_SUNDIALS})
 scarasim_layer(io
-  SOURCES src/io/task.cpp src/io/input_file.cpp src/io/config_tree.cpp src/io/task_file.cpp src/io/output_files.cpp
+  SOURCES src/io/task.cpp src/io/input_file.cpp src/io/config_tree.cpp src/io/yaml_tree.cpp src/io/ini_tree.cpp
+          src/io/ini_keys.cpp src/io/task_file.cpp src/io/output_files.cpp
           src/io/output_folder.cpp src/io/plots.cpp
   PUBLIC scarasim_sim
   PRIVATE ${SCARASIM_YAML_INI} Boost::iostreams Boost::filesystem Boost::system)

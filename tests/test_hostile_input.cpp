@@ -16,6 +16,7 @@
 
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/config_tree.hpp"
+#include "scarasim/io/ini_keys.hpp"
 #include "scarasim/io/input_file.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/io/task_file.hpp"

@@ -4,6 +4,7 @@
 
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/config_tree.hpp"
+#include "scarasim/io/ini_keys.hpp"
 #include "scarasim/io/task_file.hpp"
 
 namespace scarasim {
@@ -263,6 +264,38 @@ TEST(TaskFile, EveryConfigLoads) {
                              "pick_and_place.yaml", "cycle_0kg.yaml", "cycle_3kg.yaml", "cycle_6kg.yaml"}) {
         EXPECT_NO_THROW(load_task(kConfigs + name)) << name;
     }
+}
+
+}  // namespace
+}  // namespace scarasim
+
+namespace scarasim {
+namespace {
+
+// The INI <-> YAML key table read both ways: each INI key goes to a YAML path that comes back to it.
+TEST(TaskFile, IniKeysGoThereAndBackThroughOneTable) {
+    const std::pair<const char*, const char*> keys[] = {
+        {"robot", "viscous"},       {"robot", "coulomb"},     {"robot", "smoothing"},       {"robot", "payload"},
+        {"controller_model", "viscous"}, {"controller_model", "payload"}, {"simulate", "kp"}, {"simulate", "kd"},
+        {"simulate", "initial_q"}, {"simulate", "initial_qd"}, {"simulate", "rate"},       {"start", "xy"},
+        {"output", "dir"},
+    };
+    for (const auto& [section, key] : keys) {
+        const auto path = yaml_path_of(section, key);
+        ASSERT_TRUE(path) << section;
+        std::string dotted;
+        for (const std::string& p : *path) dotted += (dotted.empty() ? "" : ".") + p;
+        EXPECT_EQ(ini_key_of(dotted), "[" + std::string(section) + "] " + key) << dotted;
+    }
+    EXPECT_EQ(*yaml_path_of("robot", "viscous"), (std::vector<std::string>{"robot", "friction", "viscous"}));
+    EXPECT_EQ(*yaml_path_of("", "name"), (std::vector<std::string>{"name"}));
+    EXPECT_FALSE(yaml_path_of("robots", "payload"));
+    EXPECT_EQ(motion_path_of("to_q"), (std::vector<std::string>{"to", "q"}));
+    EXPECT_EQ(ini_key_of("motion[0].to.q[1]"), "[motion.1] to_q[1]");
+    EXPECT_EQ(ini_key_of("motion[0].to.xy"), "[motion.1] to");
+    EXPECT_EQ(ini_key_of("robot.friction"), "[robot] viscous/coulomb/smoothing");
+    EXPECT_EQ(ini_key_of("robot.links"), "[link1]/[link2]");
+    EXPECT_EQ(ini_key_of("robot.links[7].mass"), "robot.links[7].mass");  // not an INI section: as it is
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/config_tree.hpp"
+#include "scarasim/io/ini_keys.hpp"
 #include "scarasim/motion/motion_geometry.hpp"
 
 namespace scarasim {

@@ -9,6 +9,7 @@
 
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/input_file.hpp"
+#include "scarasim/io/ini_keys.hpp"
 #include "scarasim/model/presets.hpp"
 #include "scarasim/motion/motion_geometry.hpp"
 

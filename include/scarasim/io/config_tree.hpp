@@ -65,13 +65,4 @@ struct IniEntries {
 /// beyond inih's own).
 IniEntries read_ini_entries(const std::string& text, std::size_t inih_line = std::numeric_limits<std::size_t>::max());
 
-/// A key of the YAML layout as the INI form writes it: "motion[2].to.q" -> "[motion.3] to_q",
-/// "robot.links[1].mass" -> "[link2] mass", "simulate.gains.kp" -> "[simulate] kp". Never throws: a
-/// key it does not recognise is returned as it is.
-std::string ini_key_of(const std::string& yaml_key);
-
-/// The same, naming the motion sections as the file wrote them (`root` from parse_ini: [motion.10]
-/// for motion[0] when the file numbers its motions 10, 20, ...).
-std::string ini_key_of(const std::string& yaml_key, const ConfigNode& root);
-
 }  // namespace scarasim
