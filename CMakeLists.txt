@@ -121,7 +121,7 @@ scarasim_layer(io
   PRIVATE ${SCARASIM_YAML_INI} Boost::iostreams Boost::filesystem Boost::system)
 target_include_directories(scarasim_io PRIVATE ${INIH_INCLUDE_DIRS})
 scarasim_layer(app
-  SOURCES src/app/run.cpp src/app/batch.cpp src/app/compare.cpp
+  SOURCES src/app/run.cpp src/app/run_outputs.cpp src/app/batch.cpp src/app/compare.cpp
   PUBLIC scarasim_io Threads::Threads)
 
 # The whole library in one target, for programs built on it (tests, benchmarks, consumers).

@@ -32,12 +32,13 @@ struct PlotsOutcome {
 
 struct RunResult {
     int exit_code = 0;  ///< 0 ok, 1 the task cannot be done, 2 bad input
-    std::string status = "ok";
     std::string error;
     std::string output_dir;
     std::optional<PlanReport> plan;
     std::optional<SimulationResult> simulation;
     PlotsOutcome plots;
+    /// summary.json's status: "ok" or "failed".
+    const char* status() const { return exit_code == 0 ? "ok" : "failed"; }
 };
 
 /// A task's plan: its start pose, its trajectory (none without motion), the samples at the output
@@ -52,6 +53,18 @@ struct TaskPlan {
 /// Plans and checks a task. Errors are placed in its file: TaskFailure for what cannot be done,
 /// InputError for a plan with more rows than allowed.
 TaskPlan plan_task(const Task& task, const RobotModel& model);
+
+/// The simulation a task asks for: its controller (with the controller's own model, following the plan
+/// or holding the start pose), the integration options and the initial state.
+struct SimulationSetup {
+    Controller controller;
+    SimulationOptions options;  ///< with the duration: simulate.duration, else the plan's
+    Vec2 q0 = Vec2::Zero();     ///< [rad]: simulate.initial.q, else the start pose
+    Vec2 qd0 = Vec2::Zero();    ///< [rad/s]: simulate.initial.qd, else start.qd
+};
+/// Throws TaskFailure when the initial pose is outside the joint limits, InputError when there is
+/// nothing to simulate for (no duration). `plan` must outlive the result (the controller follows it).
+SimulationSetup simulation_setup(const Task& task, const RobotModel& model, const TaskPlan& plan);
 
 /// The output folder a task writes to.
 std::string output_dir_of(const Task& task, const std::string& override_dir);

@@ -1,0 +1,46 @@
+// What a run writes and reports: plan.csv, sim.csv, summary.json (contract "Output folder") and the
+// lines of the report on the log stream. Each writes under a temporary name renamed when complete
+// (io/output_files); each throws OutputError when the file cannot be written.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "scarasim/app/run.hpp"
+
+namespace scarasim {
+
+/// plan.csv: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,reachable. x, y are FK of q on every
+/// row; where a path point is out of reach, q is the nearest pose and the rates and torques are empty
+/// cells; reachable is 1 where the robot can be at the planned point within its joint limits, else 0.
+void write_plan_csv(const std::string& path, const RobotModel& model, const std::vector<PlanRow>& rows);
+
+/// sim.csv: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,energy and, with a planned reference,
+/// q1_ref,q2_ref,x_ref,y_ref,e_xy.
+void write_sim_csv(const std::string& path, const SimulationResult& sim, bool with_reference);
+
+/// summary.json of a run (README "summary.json"); `setup` is null when nothing was simulated.
+void write_summary(const std::string& path, const Task& task, const RunResult& result, const SimulationSetup* setup);
+
+/// summary.json for a task file that could not be read ("task": null, the error), so that nothing stale
+/// beside it claims "ok".
+void write_unreadable_summary(const std::string& path, const std::string& task_file, const RunResult& result);
+
+/// The plan's lines of the report: its violations, or its figures (motor sizing) when feasible.
+void print_plan_report(std::ostream& log, const Task& task, const PlanReport& report);
+
+/// Why a simulation stopped short ("integrator failure at ...", "joint 1 reached its limit ..."); "" if
+/// it did not.
+std::string simulation_failure(const SimulationResult& sim);
+
+/// The simulation's line of the report: controller, rows, steps, tip error, energy drift.
+void print_simulation_report(std::ostream& log, const Controller& controller, const SimulationResult& sim);
+
+/// "plan infeasible: <the first violation, placed in the file> (and N more)".
+std::string infeasible_message(const Task& task, const PlanReport& report);
+
+/// `v` with `digits` significant digits, as the report prints figures.
+std::string fmt(double v, int digits = 4);
+
+}  // namespace scarasim

@@ -1,0 +1,245 @@
+#include "scarasim/app/run_outputs.hpp"
+
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+#include "scarasim/core/error.hpp"
+#include "scarasim/io/output_files.hpp"
+#include "scarasim/model/kinematics.hpp"
+#include "scarasim/motion/motion_geometry.hpp"
+#include "scarasim/version.hpp"
+
+namespace scarasim {
+
+namespace {
+
+
+std::vector<double> vec(const Vec2& v) { return {v[0], v[1]}; }
+
+void write_robot(JsonWriter& j, const RobotParameters& p) {
+    j.begin_object("robot").value("name", p.name).begin_array("links");
+    for (const Link& l : p.links)
+        j.begin_object().value("length", l.length).value("com", l.com).value("mass", l.mass).value("inertia", l.inertia).end_object();
+    j.end_array()
+        .numbers("gravity", vec(p.gravity))
+        .value("payload", p.payload)
+        .numbers("joint_limits_min", vec(p.q_min))
+        .numbers("joint_limits_max", vec(p.q_max));
+    auto optional = [&](const char* key, const std::optional<Vec2>& v) {
+        if (v) j.numbers(key, vec(*v));
+        else j.null(key);
+    };
+    optional("max_velocity", p.max_velocity);
+    optional("max_acceleration", p.max_acceleration);
+    optional("max_torque", p.max_torque);
+    j.begin_object("friction")
+        .numbers("viscous", vec(p.friction.viscous))
+        .numbers("coulomb", vec(p.friction.coulomb))
+        .value("smoothing", p.friction.coulomb_smoothing)
+        .end_object()
+        .end_object();
+}
+
+void write_plots(JsonWriter& j, const PlotsOutcome& plots) {
+    j.begin_object("plots").value("status", plots.status);
+    if (!plots.reason.empty()) j.value("reason", plots.reason);
+    if (plots.status == "ok") {
+        j.begin_array("files");
+        for (const std::string& f : plots.files) j.value("", f);
+        j.end_array();
+    }
+    j.end_object();
+}
+
+}  // namespace
+
+std::string fmt(double v, int digits) {
+    std::ostringstream out;
+    out.precision(digits);
+    out << v;
+    return out.str();
+}
+
+// x, y are FK of q on every row. Where a path point is out of reach, q is the nearest pose and the rates
+// and torques are left empty (they describe nothing); `reachable` is 0 where the robot cannot be at the
+// planned point within its joint limits.
+void write_plan_csv(const std::string& path, const RobotModel& model, const std::vector<PlanRow>& rows) {
+    CsvWriter csv(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j",
+                         "reachable"});
+    constexpr double empty = std::numeric_limits<double>::quiet_NaN();
+    for (const PlanRow& r : rows) {
+        const TrajectorySample& s = r.sample;
+        if (s.solvable) {
+            csv.row({s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1],
+                     s.xd[0], s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0});
+        } else {
+            const Vec2 x = tip_position(model, s.q);
+            csv.row({s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0});
+        }
+    }
+    csv.commit();
+}
+
+void write_sim_csv(const std::string& path, const SimulationResult& sim, bool with_reference) {
+    std::vector<std::string> columns = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
+                                        "x", "y", "xd", "yd", "energy"};
+    if (with_reference) columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
+    CsvWriter csv(path, columns);
+    std::vector<double> values;
+    for (const SimRow& r : sim.rows) {
+        values = {r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1],
+                  r.x[0], r.x[1], r.xd[0], r.xd[1], r.energy};
+        if (with_reference) values.insert(values.end(), {r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy});
+        csv.row(values);
+    }
+    csv.commit();
+}
+
+void write_summary(const std::string& path, const Task& task, const RunResult& result, const SimulationSetup* setup) {
+    AtomicFile file(path);
+    JsonWriter j(file.stream());
+    j.begin_object()
+        .value("scarasim_version", kVersion)
+        .value("task", task.name)
+        .value("file", task.file)
+        .value("status", result.status())
+        .value("exit_code", result.exit_code);
+    if (!result.error.empty()) j.value("error", result.error);
+    j.value("units", "SI; angles in rad");
+    write_robot(j, task.robot);
+    if (result.plan) {
+        // The figures of a plan are true only of a feasible one: an infeasible plan's are null.
+        const PlanReport& p = *result.plan;
+        const PlanMetrics& m = p.metrics;
+        const bool f = p.feasible();
+        auto figure = [&](const char* key, double v) {
+            if (f) j.value(key, v);
+            else j.null(key);
+        };
+        auto figures = [&](const char* key, const Vec2& v) {
+            if (f) j.numbers(key, vec(v));
+            else j.null(key);
+        };
+        j.begin_object("plan");
+        figure("duration", m.duration);
+        j.value("segments", static_cast<long>(task.motion.size()));
+        figure("path_length", m.path_length);
+        figures("peak_qd", m.peak_qd);
+        figures("peak_qdd", m.peak_qdd);
+        figures("peak_tau", m.peak_tau);
+        figures("rms_tau", m.rms_tau);
+        figures("peak_power", m.peak_power);
+        figures("energy", m.energy);
+        figure("min_abs_det_j", m.min_abs_det_j);
+        j.value("feasible", f).begin_array("violations");
+        for (const Violation& v : p.violations) {
+            j.begin_object()
+                .value("kind", to_string(v.kind))
+                .value("segment", v.motion)
+                .value("line", task.line_of(motion_key(static_cast<size_t>(v.motion))));
+            if (v.joint >= 0) j.value("joint", v.joint + 1);
+            j.value("time", v.time)
+                .value("time_end", v.time_end)
+                .value("time_worst", v.worst_time)
+                .value("value", v.value)
+                .value("limit", v.limit)
+                .numbers("point", vec(v.point))
+                .value("message", task.describe(v))
+                .end_object();
+        }
+        j.end_array().end_object();
+    }
+    if (result.simulation && setup) {
+        const Controller* controller = &setup->controller;
+        const SimulationOptions* sim_options = &setup->options;
+        const SimulationResult& s = *result.simulation;
+        j.begin_object("simulation")
+            .value("controller", to_string(controller->kind()))
+            .value("method", to_string(sim_options->method))
+            .value("rtol", sim_options->rtol)
+            .value("atol", sim_options->atol)
+            .value("duration", sim_options->duration)
+            .value("simulated_until", s.rows.empty() ? 0.0 : s.rows.back().t)
+            .value("rows", static_cast<long>(s.rows.size()))
+            .value("steps", s.stats.steps)
+            .value("rhs_evaluations", s.stats.rhs_evaluations)
+            .value("jacobian_evaluations", s.stats.jacobian_evaluations)
+            .value("error_test_failures", s.stats.error_test_failures);
+        if (controller->has_reference()) j.value("max_e_xy", s.max_e_xy).numbers("max_joint_error", vec(s.max_joint_error));
+        else j.null("max_e_xy").null("max_joint_error");
+        if (s.energy_drift) j.value("energy_drift", *s.energy_drift);
+        else j.null("energy_drift");
+        j.value("torque_saturated", s.saturated);
+        if (s.limit_event)
+            j.begin_object("joint_limit_event")
+                .value("time", s.limit_event->time)
+                .value("joint", s.limit_event->joint + 1)
+                .value("position", s.limit_event->position)
+                .value("velocity", s.limit_event->velocity)
+                .end_object();
+        j.value("wall_time", s.wall_time).end_object();
+    }
+    write_plots(j, result.plots);
+    j.end_object();
+    file.commit();
+}
+
+// The summary of a task file that could not be read: nothing stale beside it claims "ok".
+void write_unreadable_summary(const std::string& path, const std::string& task_file, const RunResult& result) {
+    AtomicFile file(path);
+    JsonWriter j(file.stream());
+    j.begin_object()
+        .value("scarasim_version", kVersion)
+        .null("task")
+        .value("file", task_file)
+        .value("status", result.status())
+        .value("exit_code", result.exit_code)
+        .value("error", result.error);
+    write_plots(j, result.plots);
+    j.end_object();
+    file.commit();
+}
+
+void print_plan_report(std::ostream& log, const Task& task, const PlanReport& report) {
+    if (!report.feasible()) {
+        for (const Violation& v : report.violations) log << "plan: " << task.describe(v) << "\n";
+        log << "plan: infeasible: no figures (they would describe a motion the robot cannot make)\n";
+        return;
+    }
+    const PlanMetrics& p = report.metrics;
+    log << "plan: " << fmt(p.duration) << " s, tip path " << fmt(p.path_length) << " m, peak |qd| "
+        << fmt(rad_to_deg(p.peak_qd[0])) << ", " << fmt(rad_to_deg(p.peak_qd[1])) << " deg/s, peak |tau| "
+        << fmt(p.peak_tau[0]) << ", " << fmt(p.peak_tau[1]) << " N m, min |det J| " << fmt(p.min_abs_det_j) << " m^2\n";
+    log << "motor sizing: cycle " << fmt(p.duration) << " s; joint 1 / 2: peak |tau| " << fmt(p.peak_tau[0]) << " / "
+        << fmt(p.peak_tau[1]) << " N m, RMS tau " << fmt(p.rms_tau[0]) << " / " << fmt(p.rms_tau[1])
+        << " N m, peak speed " << fmt(rad_to_deg(p.peak_qd[0])) << " / " << fmt(rad_to_deg(p.peak_qd[1]))
+        << " deg/s, peak power " << fmt(p.peak_power[0]) << " / " << fmt(p.peak_power[1]) << " W, energy "
+        << fmt(p.energy[0]) << " / " << fmt(p.energy[1]) << " J per cycle\n";
+    log << "plan: feasible\n";
+}
+
+std::string simulation_failure(const SimulationResult& sim) {
+    if (!sim.error.empty()) return "integrator failure at t = " + fmt(sim.rows.back().t) + " s: " + sim.error;
+    if (!sim.limit_event) return "";
+    const JointLimitEvent& e = *sim.limit_event;
+    return "joint " + std::to_string(e.joint + 1) + " reached its limit " + fmt(rad_to_deg(e.position)) + " deg at t = " +
+           fmt(e.time, 9) + " s with velocity " + fmt(rad_to_deg(e.velocity)) + " deg/s";
+}
+
+void print_simulation_report(std::ostream& log, const Controller& controller, const SimulationResult& sim) {
+    log << "simulation: " << to_string(controller.kind()) << ", " << sim.rows.size() << " rows to t = "
+        << fmt(sim.rows.back().t) << " s, " << sim.stats.steps << " steps, " << sim.stats.rhs_evaluations
+        << " rhs evaluations";
+    if (controller.has_reference()) log << ", max tip error " << fmt(sim.max_e_xy) << " m";
+    if (sim.energy_drift) log << ", energy drift " << fmt(*sim.energy_drift);
+    log << "\n";
+}
+
+std::string infeasible_message(const Task& task, const PlanReport& report) {
+    std::string message = "plan infeasible: " + task.describe(report.violations.front());
+    if (report.violations.size() > 1) message += " (and " + std::to_string(report.violations.size() - 1) + " more)";
+    return message;
+}
+
+}  // namespace scarasim
