@@ -21,6 +21,7 @@ add_executable(scarasim_tests
   test_output_safety.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(scarasim_tests PRIVATE ${SCARASIM_SUNDIALS})  # test_sundials_parts.cpp: SUNDIALS' headers
 target_compile_definitions(scarasim_tests PRIVATE
   SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARASIM_BINARY="$<TARGET_FILE:scarasim>")
 add_dependencies(scarasim_tests scarasim)

@@ -7,11 +7,15 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <stdexcept>
+#include <string>
 
 #include "scarasim/sim/cvode_integrator.hpp"
 #include "../src/sim/small_dense_solver.hpp"
 #include "../src/sim/small_vector_operations.hpp"
+#include "../src/sim/sundials_compat.hpp"
 #include "test_support.hpp"
 
 namespace scarasim {
@@ -19,7 +23,7 @@ namespace {
 
 class SundialsParts : public ::testing::Test {
 protected:
-    void SetUp() override { ASSERT_EQ(SUNContext_Create(nullptr, &context), 0); }
+    void SetUp() override { ASSERT_EQ(sundials_compat::create_context(&context), sundials_compat::success); }
     void TearDown() override {
         for (N_Vector v : vectors) N_VDestroy(v);
         SUNContext_Free(&context);
@@ -113,15 +117,15 @@ TEST_F(SundialsParts, SmallDenseSolverSolvesLikeTheDenseOne) {
             for (int j = 0; j < 4; ++j) SM_ELEMENT_D(a, i, j) = sampler.uniform(-1.0, 1.0) + (i == j ? (trial % 2 ? 0.0 : 3.0) : 0.0);
         for (int i = 0; i < 4; ++i) NV_Ith_S(b, i) = sampler.uniform(-1.0, 1.0);
         SUNMatCopy(a, a_copy);
-        ASSERT_EQ(SUNLinSolSetup(small, a), SUNLS_SUCCESS);
-        ASSERT_EQ(SUNLinSolSolve(small, a, x, b, 0.0), SUNLS_SUCCESS);
+        ASSERT_EQ(SUNLinSolSetup(small, a), sundials_compat::success);
+        ASSERT_EQ(SUNLinSolSolve(small, a, x, b, 0.0), sundials_compat::success);
         // The residual of the solution, and the same solve by SUNDIALS' dense LU (which factors in place).
         SUNMatMatvec(a, x, r);
         N_VLinearSum(1.0, r, -1.0, b, r);
-        ASSERT_EQ(SUNLinSolSetup(dense, a_copy), SUNLS_SUCCESS);
+        ASSERT_EQ(SUNLinSolSetup(dense, a_copy), sundials_compat::success);
         N_Vector x_dense = N_VClone(x);
         vectors.push_back(x_dense);
-        ASSERT_EQ(SUNLinSolSolve(dense, a_copy, x_dense, b, 0.0), SUNLS_SUCCESS);
+        ASSERT_EQ(SUNLinSolSolve(dense, a_copy, x_dense, b, 0.0), sundials_compat::success);
         const double size = N_VMaxNorm(x);
         EXPECT_LT(N_VMaxNorm(r), 1e-13 * std::max(1.0, size));
         N_VLinearSum(1.0, x, -1.0, x_dense, r);
@@ -165,6 +169,49 @@ TEST(CvodeIntegrator, OtherSizesMatchTheClosedForm) {
         }
         EXPECT_GT(integrator.stats().steps, 50);
     }
+}
+
+// y' = y^2, y(0) = 1: y = 1 / (1 - t) blows up at t = 1, where CVODE's steps shrink until t + h = t
+// (its warnings, mxhnil of them) and then fail.
+class BlowUp : public OdeSystem {
+public:
+    int size() const override { return 1; }
+    void rhs(double, const double* y, double* ydot) override { ydot[0] = y[0] * y[0]; }
+};
+
+// A failing CVode call throws, naming the call and CVODE's own message; SUNDIALS prints nothing on the way
+// (on 6 its messages go to the CVODE object's handler; on 7 the context's default handler would log the
+// error to stderr and its default logger the warnings to stdout).
+TEST(CvodeIntegrator, FailuresNameTheCallAndPrintNothing) {
+    const auto failure = [](CvodeIntegrator& integrator, double t_out) {
+        const double y0[1] = {1.0};
+        integrator.reset(0.0, y0);
+        double y[1], t = 0.0;
+        testing::internal::CaptureStdout();
+        testing::internal::CaptureStderr();
+        std::string what;
+        try {
+            integrator.advance(t_out, t, y);
+        } catch (const std::runtime_error& e) {
+            what = e.what();
+        }
+        std::fflush(stdout);
+        std::fflush(stderr);
+        const std::string out = testing::internal::GetCapturedStdout(), err = testing::internal::GetCapturedStderr();
+        EXPECT_EQ(out, "");
+        EXPECT_EQ(err, "");
+        return what;
+    };
+    BlowUp ode;
+    CvodeIntegrator integrator(ode, CvodeIntegrator::Method::bdf, 1e-10, 1e-12);
+    const std::string singular = failure(integrator, 2.0);
+    EXPECT_EQ(singular.rfind("CVode failed with flag -", 0), 0u) << singular;
+    EXPECT_NE(singular.find(": At t = "), std::string::npos) << singular;  // CVODE's message, t near 1
+
+    integrator.set_max_steps(5);  // the next reset applies it
+    const std::string steps = failure(integrator, 0.99);
+    EXPECT_EQ(steps.rfind("CVode failed with flag " + std::to_string(CV_TOO_MUCH_WORK), 0), 0u) << steps;
+    EXPECT_NE(steps.find("mxstep steps taken before reaching tout"), std::string::npos) << steps;
 }
 
 }  // namespace

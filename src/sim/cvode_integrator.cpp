@@ -2,7 +2,6 @@
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -11,40 +10,37 @@
 
 #include "small_dense_solver.hpp"
 #include "small_vector_operations.hpp"
+#include "sundials_compat.hpp"
 
 namespace scarasim {
 
 namespace {
 
-void check_flag(int flag, const char* call, const std::string& detail = {}) {
-    if (flag < 0)
-        throw std::runtime_error(std::string(call) + " failed with flag " + std::to_string(flag) +
-                                 (detail.empty() ? "" : ": " + detail));
-}
-
-template <typename T>
-T* check_pointer(T* pointer, const char* call) {
-    if (pointer == nullptr) throw std::runtime_error(std::string(call) + " returned no object");
-    return pointer;
-}
+using sundials_compat::check_flag;
+using sundials_compat::check_pointer;
+using sundials_compat::ContextObject;
+using sundials_compat::LinearSolverObject;
+using sundials_compat::MatrixObject;
+using sundials_compat::VectorObject;
+using sundials_compat::real;
 
 // Owners of each SUNDIALS object, released in reverse order of creation.
 struct ContextDeleter { void operator()(SUNContext c) const { SUNContext_Free(&c); } };
-struct VectorDeleter { void operator()(_generic_N_Vector* v) const { N_VDestroy(v); } };
-struct MatrixDeleter { void operator()(_generic_SUNMatrix* m) const { SUNMatDestroy(m); } };
-struct SolverDeleter { void operator()(_generic_SUNLinearSolver* s) const { SUNLinSolFree(s); } };
+struct VectorDeleter { void operator()(N_Vector v) const { N_VDestroy(v); } };
+struct MatrixDeleter { void operator()(SUNMatrix m) const { SUNMatDestroy(m); } };
+struct SolverDeleter { void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); } };
 struct CvodeDeleter { void operator()(void* mem) const { CVodeFree(&mem); } };
 
 }  // namespace
 
 struct CvodeIntegrator::Impl {
     OdeSystem& system;
-    std::unique_ptr<_SUNContext, ContextDeleter> context;
-    std::unique_ptr<_generic_N_Vector, VectorDeleter> y;
-    std::unique_ptr<_generic_SUNMatrix, MatrixDeleter> matrix;
-    std::unique_ptr<_generic_SUNLinearSolver, SolverDeleter> solver;
+    sundials_compat::MessageRecorder messages;  // SUNDIALS' last message; outlives the context
+    std::unique_ptr<ContextObject, ContextDeleter> context;
+    std::unique_ptr<VectorObject, VectorDeleter> y;
+    std::unique_ptr<MatrixObject, MatrixDeleter> matrix;
+    std::unique_ptr<LinearSolverObject, SolverDeleter> solver;
     std::unique_ptr<void, CvodeDeleter> cvode;
-    std::string last_error;
     bool initialised = false;
     double rtol, atol;
     int method;
@@ -52,24 +48,22 @@ struct CvodeIntegrator::Impl {
 
     explicit Impl(OdeSystem& s) : system(s) {}
 
-    static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
+    static int rhs(real t, N_Vector y, N_Vector ydot, void* user) {
         static_cast<Impl*>(user)->system.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
         return 0;
     }
-    static int roots(realtype t, N_Vector y, realtype* g, void* user) {
+    static int roots(real t, N_Vector y, real* g, void* user) {
         static_cast<Impl*>(user)->system.roots(t, N_VGetArrayPointer(y), g);
         return 0;
-    }
-    static void on_error(int, const char* module, const char* function, char* message, void* user) {
-        static_cast<Impl*>(user)->last_error = std::string(module) + "/" + function + ": " + message;
     }
 };
 
 CvodeIntegrator::CvodeIntegrator(OdeSystem& system, Method method, double rtol, double atol)
     : impl_(std::make_unique<Impl>(system)) {
     SUNContext context = nullptr;
-    check_flag(SUNContext_Create(nullptr, &context), "SUNContext_Create");
+    check_flag(sundials_compat::create_context(&context), "SUNContext_Create");
     impl_->context.reset(context);
+    impl_->messages.listen_to(context);
     impl_->rtol = rtol;
     impl_->atol = atol;
     impl_->method = method == Method::bdf ? CV_BDF : CV_ADAMS;
@@ -91,7 +85,7 @@ void CvodeIntegrator::reset(double t0, const double* y0) {
     std::copy(y0, y0 + d.system.size(), N_VGetArrayPointer(d.y.get()));
     d.cvode.reset(check_pointer(CVodeCreate(d.method, d.context.get()), "CVodeCreate"));
     void* mem = d.cvode.get();
-    check_flag(CVodeSetErrHandlerFn(mem, &Impl::on_error, &d), "CVodeSetErrHandlerFn");
+    d.messages.listen_to_cvode(mem);
     check_flag(CVodeInit(mem, &Impl::rhs, t0, d.y.get()), "CVodeInit");
     check_flag(CVodeSetUserData(mem, &d), "CVodeSetUserData");
     check_flag(CVodeSStolerances(mem, d.rtol, d.atol), "CVodeSStolerances");
@@ -104,9 +98,9 @@ void CvodeIntegrator::reset(double t0, const double* y0) {
 CvodeIntegrator::Outcome CvodeIntegrator::advance(double t_out, double& t, double* y, int* root_signs) {
     Impl& d = *impl_;
     if (!d.initialised) throw std::logic_error("CvodeIntegrator::advance before reset");
-    realtype reached = 0.0;
+    real reached = 0.0;
     const int flag = CVode(d.cvode.get(), t_out, d.y.get(), &reached, CV_NORMAL);
-    check_flag(flag, "CVode", d.last_error);
+    check_flag(flag, "CVode", d.messages.last());
     t = reached;
     std::copy(N_VGetArrayPointer(d.y.get()), N_VGetArrayPointer(d.y.get()) + d.system.size(), y);
     if (flag == CV_ROOT_RETURN) {

@@ -5,6 +5,8 @@
 
 #include <Eigen/LU>
 
+#include "sundials_compat.hpp"
+
 namespace scarasim {
 
 namespace {
@@ -22,17 +24,17 @@ struct SmallDenseSolver {
         const Eigen::PartialPivLU<Matrix> lu(Eigen::Map<const Matrix>(SM_DATA_D(a)));  // column-major, as SUNDIALS
         if (!(lu.matrixLU().diagonal().array() != 0.0).all()) return SUNLS_LUFACT_FAIL;  // > 0: CVODE retries, smaller h
         of(s).inverse = lu.inverse();
-        return SUNLS_SUCCESS;
+        return sundials_compat::success;
     }
-    static int solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, double) {
+    static int solve(SUNLinearSolver s, SUNMatrix, N_Vector x, N_Vector b, sundials_compat::real) {
         Eigen::Map<Vector>(N_VGetArrayPointer(x)) = of(s).inverse * Eigen::Map<const Vector>(N_VGetArrayPointer(b));
-        return SUNLS_SUCCESS;
+        return sundials_compat::success;
     }
     static int free(SUNLinearSolver s) {
         delete &of(s);
         s->content = nullptr;
         SUNLinSolFreeEmpty(s);
-        return SUNLS_SUCCESS;
+        return sundials_compat::success;
     }
 
     static SUNLinearSolver create(SUNContext context) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sundials_compat.hpp"
+
 namespace scarasim {
 
 namespace {
@@ -59,7 +61,7 @@ int linear_combination(int count, double* c, N_Vector* x, N_Vector z) {
         for (int j = 0; j < count; ++j) sum += c[j] * data(x[j])[i];
         zd[i] = sum;
     }
-    return 0;
+    return sundials_compat::success;
 }
 /// z_j = a_j x + y_j
 int scale_add_multi(int count, double* a, N_Vector x, N_Vector* y, N_Vector* z) {
@@ -69,7 +71,7 @@ int scale_add_multi(int count, double* a, N_Vector x, N_Vector* y, N_Vector* z) 
         double* zd = data(z[j]);
         for (sunindextype i = 0, n = length(x); i < n; ++i) zd[i] = a[j] * xd[i] + yd[i];
     }
-    return 0;
+    return sundials_compat::success;
 }
 
 }  // namespace
