@@ -22,6 +22,10 @@ if [ -z "$prefix" ] && [ "$(major_of /tmp/sundials7/include/sundials/sundials_co
   prefix=/tmp/sundials7
 fi
 if [ -n "$prefix" ]; then
+  if [ ! -f "$prefix/include/sundials/sundials_config.h" ]; then
+    echo "check_sundials7: no include/sundials/sundials_config.h under $prefix" >&2
+    exit 1
+  fi
   major="$(major_of "$prefix/include/sundials/sundials_config.h")"
   if [ "$major" != 7 ]; then
     echo "check_sundials7: $prefix/include/sundials/sundials_config.h is ${major:+SUNDIALS $major, }not SUNDIALS 7" >&2
