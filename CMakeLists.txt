@@ -33,7 +33,19 @@ if(SCARASIM_FUZZ)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# SUNDIALS 6.x or 7.x (src/sim/sundials_compat.hpp); another install: -DSUNDIALS_DIR=<prefix>/lib/cmake/sundials
 find_package(SUNDIALS REQUIRED)
+if(SUNDIALS_VERSION VERSION_LESS 6 OR SUNDIALS_VERSION VERSION_GREATER_EQUAL 8)
+  message(FATAL_ERROR "scarasim builds with SUNDIALS 6.x and 7.x; found ${SUNDIALS_VERSION} in ${SUNDIALS_DIR}")
+endif()
+message(STATUS "SUNDIALS ${SUNDIALS_VERSION} (${SUNDIALS_DIR})")
+# SUNDIALS 7's static libraries name the shared core library as their dependency (LLNL/sundials#692):
+# a static link takes the static one instead.
+if(SUNDIALS_VERSION VERSION_GREATER_EQUAL 7 AND TARGET SUNDIALS::cvode_static AND TARGET SUNDIALS::core_static)
+  get_target_property(SCARASIM_CVODE_STATIC_LINKS SUNDIALS::cvode_static INTERFACE_LINK_LIBRARIES)
+  list(TRANSFORM SCARASIM_CVODE_STATIC_LINKS REPLACE "^SUNDIALS::core_shared$" "SUNDIALS::core_static")
+  set_target_properties(SUNDIALS::cvode_static PROPERTIES INTERFACE_LINK_LIBRARIES "${SCARASIM_CVODE_STATIC_LINKS}")
+endif()
 find_package(CLI11 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 if(SCARASIM_STATIC_DEPS)
@@ -43,6 +55,7 @@ find_package(Boost REQUIRED COMPONENTS iostreams filesystem system)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(INIH REQUIRED IMPORTED_TARGET inih)
 
+# SCARASIM_SUNDIALS: the CVODE target, also linked by the tests of src/sim's SUNDIALS parts (its headers).
 set(SCARASIM_SUNDIALS SUNDIALS::cvode_shared)
 set(SCARASIM_YAML_INI yaml-cpp PkgConfig::INIH)
 if(SCARASIM_STATIC_DEPS)
