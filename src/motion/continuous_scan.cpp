@@ -20,7 +20,8 @@ double value_of(const Quantity& f, const MotionState& s) {
 
 bool needs_split(const MotionState& a, const MotionState& b, double max_step) {
     if (a.solvable != b.solvable) return true;
-    return (b.q - a.q).cwiseAbs().maxCoeff() > max_step || !std::isfinite((b.q - a.q).squaredNorm());
+    const double step = (b.q - a.q).cwiseAbs().maxCoeff();
+    return std::isfinite(step) && step > max_step;  // a non-finite state cannot be resolved by halving
 }
 
 }  // namespace
@@ -214,44 +215,76 @@ double ContinuousScan::crossing(const Quantity& f, double level, double below, d
     return over;
 }
 
-std::optional<Excursion> ContinuousScan::above(const Quantity& f, double level) const {
-    // Every time known to be over the level: grid points, and refined maxima between them.
-    std::vector<Extremum> over;
+std::vector<Excursion> ContinuousScan::above(const Quantity& f, double level) const {
     std::vector<double> values(states_.size());
-    for (size_t i = 0; i < states_.size(); ++i) {
-        values[i] = value_of(f, states_[i]);
-        if (values[i] > level) over.push_back({values[i], states_[i].t});
-    }
+    for (size_t i = 0; i < states_.size(); ++i) values[i] = value_of(f, states_[i]);
+    // What lies over the level between grid points that are not: refined maxima of their brackets.
+    std::vector<std::pair<size_t, Extremum>> hidden;  // (grid index after which it lies, the point)
     std::vector<std::pair<size_t, size_t>> brackets;
     candidates(values, level, brackets);
     for (const auto& [a, b] : brackets) {
         size_t k = a;
         for (size_t i = a; i <= b; ++i)
             if (values[i] > values[k]) k = i;
-        if (values[k] > level) continue;  // already known to be over
+        if (values[k] > level) continue;  // the grid sees it already
         double t = states_[k].t;
         const double v = refine_maximum(f, states_[a].t, states_[b].t, t, t);
-        if (v > level) over.push_back({v, t});
+        if (v > level) hidden.push_back({t < states_[k].t ? k - 1 : k, {v, t}});
     }
-    if (over.empty()) return std::nullopt;
-    Excursion e;
-    e.worst = *std::max_element(over.begin(), over.end(), [](const Extremum& x, const Extremum& y) { return x.value < y.value; });
-    const auto earliest = std::min_element(over.begin(), over.end(), [](const Extremum& x, const Extremum& y) { return x.t < y.t; });
-    const auto latest = std::max_element(over.begin(), over.end(), [](const Extremum& x, const Extremum& y) { return x.t < y.t; });
-    // Bisect from the nearest grid time on the other side of the level.
-    e.first = earliest->t;
-    for (size_t i = states_.size(); i-- > 0;)
-        if (states_[i].t < earliest->t && values[i] <= level) {
-            e.first = crossing(f, level, states_[i].t, earliest->t);
-            break;
+    std::sort(hidden.begin(), hidden.end(), [](const auto& x, const auto& y) { return x.second.t < y.second.t; });
+    // Walk the grid in time order: an excursion runs over consecutive points over the level and ends at
+    // the first point that is not (a refined point between two that are not is one of its own).
+    std::vector<Excursion> out;
+    std::optional<size_t> open_from;  // first grid index of the open excursion
+    Extremum worst;
+    double first = 0.0;
+    size_t h = 0;
+    auto close = [&](size_t below_after) {  // the excursion ends before grid point below_after
+        Excursion e;
+        e.first = first;
+        e.worst = worst;
+        const size_t last_over = below_after - 1;
+        e.last = below_after < states_.size() ? crossing(f, level, states_[below_after].t, states_[last_over].t)
+                                              : states_[last_over].t;
+        out.push_back(e);
+        open_from.reset();
+    };
+    for (size_t i = 0; i < states_.size(); ++i) {
+        const bool over = values[i] > level;
+        if (over && !open_from) {
+            open_from = i;
+            first = i > 0 && values[i - 1] <= level ? crossing(f, level, states_[i - 1].t, states_[i].t) : states_[i].t;
+            worst = {};
         }
-    e.last = latest->t;
-    for (size_t i = 0; i < states_.size(); ++i)
-        if (states_[i].t > latest->t && values[i] <= level) {
-            e.last = crossing(f, level, states_[i].t, latest->t);
-            break;
+        if (over && values[i] > worst.value) worst = {values[i], states_[i].t};
+        if (!over && open_from) close(i);
+        while (h < hidden.size() && hidden[h].first == i) {  // a point over the level just after grid point i
+            const Extremum& p = hidden[h++].second;
+            if (open_from) {
+                if (p.value > worst.value) worst = p;
+                continue;
+            }
+            Excursion e;
+            e.worst = p;
+            e.first = crossing(f, level, states_[i].t, p.t);
+            e.last = i + 1 < states_.size() ? crossing(f, level, states_[i + 1].t, p.t) : p.t;
+            out.push_back(e);
         }
-    return e;
+    }
+    if (open_from) close(states_.size());
+    // The worst of each excursion, refined between the grid points around it.
+    for (Excursion& e : out) {
+        size_t k = 0;
+        while (k + 1 < states_.size() && states_[k].t < e.worst.t) ++k;
+        if (states_[k].t != e.worst.t) continue;  // a refined point already
+        const size_t a = k > 0 ? k - 1 : k, b = k + 1 < states_.size() ? k + 1 : k;
+        if (!(states_[b].t > states_[a].t)) continue;
+        double t = e.worst.t;
+        const double v = refine_maximum(f, states_[a].t, states_[b].t, t, t);
+        if (v > e.worst.value) e.worst = {v, t};
+    }
+    std::sort(out.begin(), out.end(), [](const Excursion& x, const Excursion& y) { return x.first < y.first; });
+    return out;
 }
 
 void ContinuousScan::gauss_points() const {

@@ -27,6 +27,9 @@ void check_timing(const RobotModel& model, const MotionSpec& m, const std::strin
     const std::string limits = joint ? "robot.max_velocity and robot.max_acceleration" : "speed and accel";
     const ProfileKind kind = effective_profile(m);
     const std::string profile = std::string("a ") + to_string(kind) + " profile";
+    if (m.duration && *m.duration > 0.0 && *m.duration < kShortestMove)
+        throw InputError(key + ".duration", format_number(*m.duration) + " s is shorter than " + format_number(kShortestMove) +
+                                                " s: no robot moves in that time");
     if (m.duration && (m.speed || m.accel || m.jerk))
         throw InputError(key + ".duration", "give either a duration or limits (" +
                                                 std::string(joint ? "jerk" : "speed, accel, jerk") + "), not both");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <tuple>
@@ -16,6 +17,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kReachTolerance = 1.0e-12;  // on cos(theta2), as the IK decides reachability
+constexpr size_t kMostExcursions = 8;         // reported one by one per kind, joint and segment
 
 // cos(theta2) that the tip point asks for: beyond [-1, 1] it is out of reach.
 double cos_q2(const RobotModel& model, const Vec2& p) {
@@ -50,6 +52,26 @@ struct SegmentJudge {
         return times;
     }
 
+    // One violation an excursion; beyond kMostExcursions of one kind (and joint) in a segment the rest are
+    // merged into the last one reported.
+    using Value = std::function<double(const Excursion&)>;
+    void flag_all(ViolationKind kind, int joint, const std::vector<Excursion>& excursions, const Value& value, double limit,
+                  bool inner_hole = false) {
+        for (size_t k = 0; k < excursions.size() && k < kMostExcursions; ++k) {
+            Excursion e = excursions[k];
+            int more = 0;
+            if (k + 1 == kMostExcursions && excursions.size() > kMostExcursions) {
+                for (size_t r = k + 1; r < excursions.size(); ++r)
+                    if (excursions[r].worst.value > e.worst.value) e.worst = excursions[r].worst;
+                e.last = excursions.back().last;
+                more = static_cast<int>(excursions.size() - kMostExcursions);
+            }
+            Violation& v = flag(kind, joint, e, value(e), limit);
+            v.inner_hole = inner_hole;
+            v.more = more;
+        }
+    }
+
     Violation& flag(ViolationKind kind, int joint, const Excursion& e, double value, double limit) {
         Violation v;
         v.kind = kind;
@@ -72,42 +94,40 @@ struct SegmentJudge {
         if (!cartesian()) return;
         const Elbow elbow = std::get<CartesianMotion>(segment.motion).elbow();
         // Within reach: cos(theta2) of the asked point within [-1, 1].
-        const auto outer = scan.above([&](const MotionState& s) { return cos_q2(model, s.tip); }, 1.0 + kReachTolerance);
-        if (outer)
-            flag(ViolationKind::unreachable, -1, *outer, segment_state(trajectory, model, index, outer->worst.t).tip.norm(),
+        const Value distance = [&](const Excursion& e) { return segment_state(trajectory, model, index, e.worst.t).tip.norm(); };
+        flag_all(ViolationKind::unreachable, -1,
+                 scan.above([&](const MotionState& s) { return cos_q2(model, s.tip); }, 1.0 + kReachTolerance), distance,
                  model.reach());
-        const auto inner = scan.above([&](const MotionState& s) { return -cos_q2(model, s.tip); }, 1.0 + kReachTolerance);
-        if (inner) {
-            Violation& v = flag(ViolationKind::unreachable, -1, *inner,
-                                segment_state(trajectory, model, index, inner->worst.t).tip.norm(), model.inner_radius());
-            v.inner_hole = true;
-        }
+        flag_all(ViolationKind::unreachable, -1,
+                 scan.above([&](const MotionState& s) { return -cos_q2(model, s.tip); }, 1.0 + kReachTolerance), distance,
+                 model.inner_radius(), true);
         // The joint limits with the elbow held; an elbow change where the other elbow would do.
         for (int j = 0; j < 2; ++j) {
             for (const bool upper : {true, false}) {
                 const double sign = upper ? 1.0 : -1.0;
                 const double limit = upper ? model.q_max()[j] : model.q_min()[j];
-                const auto over = scan.above(where_solvable([j, sign](const MotionState& s) { return sign * s.q[j]; }),
-                                             sign * limit + kJointLimitTolerance);
-                if (!over) continue;
-                const Vec2 tip = segment_state(trajectory, model, index, over->worst.t).tip;
-                const bool other_elbow_reaches = inverse_kinematics(model, tip, other(elbow)).ok();
-                flag(other_elbow_reaches ? ViolationKind::elbow_change : ViolationKind::joint_limit, j, *over,
-                     sign * over->worst.value, limit);
+                for (const Excursion& over : scan.above(where_solvable([j, sign](const MotionState& s) { return sign * s.q[j]; }),
+                                                        sign * limit + kJointLimitTolerance)) {
+                    const Vec2 tip = segment_state(trajectory, model, index, over.worst.t).tip;
+                    const bool other_elbow_reaches = inverse_kinematics(model, tip, other(elbow)).ok();
+                    flag_all(other_elbow_reaches ? ViolationKind::elbow_change : ViolationKind::joint_limit, j, {over},
+                             [sign](const Excursion& e) { return sign * e.worst.value; }, limit);
+                }
             }
         }
         // Away from the singular poses.
-        const auto singular = scan.above(where_solvable([](const MotionState& s) { return -singularity_distance(s.q); }),
-                                         -kSingularityDistance);
-        if (singular) flag(ViolationKind::singularity, -1, *singular, -singular->worst.value, kSingularityDistance);
+        flag_all(ViolationKind::singularity, -1,
+                 scan.above(where_solvable([](const MotionState& s) { return -singularity_distance(s.q); }), -kSingularityDistance),
+                 [](const Excursion& e) { return -e.worst.value; }, kSingularityDistance);
     }
 
     void check_rate_limit(const std::optional<Vec2>& limit, ViolationKind kind, Vec2 (*value)(const MotionState&)) {
         if (!limit) return;
         for (int j = 0; j < 2; ++j) {
-            const auto over = scan.above(where_solvable([j, value](const MotionState& s) { return std::abs(value(s)[j]); }),
-                                         (*limit)[j] * (1.0 + kLimitTolerance));
-            if (over) flag(kind, j, *over, over->worst.value, (*limit)[j]);
+            flag_all(kind, j,
+                     scan.above(where_solvable([j, value](const MotionState& s) { return std::abs(value(s)[j]); }),
+                                (*limit)[j] * (1.0 + kLimitTolerance)),
+                     [](const Excursion& e) { return e.worst.value; }, (*limit)[j]);
         }
     }
 
@@ -157,6 +177,11 @@ MotionState segment_state(const Trajectory& trajectory, const RobotModel& model,
     m.tip = s.x;
     m.solvable = s.solvable;
     m.tau = s.solvable ? inverse_dynamics(model, s.q, s.qd, s.qdd) : Vec2::Constant(kNaN);
+    // A motion whose rates overflow is beyond every limit, not without one.
+    if (s.solvable)
+        for (Vec2* v : {&m.qd, &m.qdd, &m.tau})
+            for (int j = 0; j < 2; ++j)
+                if (!std::isfinite((*v)[j])) (*v)[j] = std::numeric_limits<double>::infinity();
     return m;
 }
 
@@ -192,6 +217,7 @@ std::string Violation::describe() const {
         std::ostringstream s;
         s.precision(4);
         s << "from t = " << time << " s to " << time_end << " s, worst at t = " << worst_time << " s";
+        if (more > 0) s << " (with " << more << " more excursions in that time)";
         return s.str();
     };
     switch (kind) {

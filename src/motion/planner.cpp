@@ -13,8 +13,6 @@ namespace scarasim {
 
 namespace {
 
-constexpr double kLongestSegment = 1.0e9;  // [s], about 32 years: anything longer is a mistake in the limits
-
 Elbow elbow_of(const Vec2& q, std::optional<Elbow> fallback = std::nullopt) {
     if (q[1] > 0.0) return Elbow::righty;
     if (q[1] < 0.0) return Elbow::lefty;
@@ -180,11 +178,16 @@ Trajectory plan_motion(const RobotModel& model, const Vec2& start_q, const std::
             segments.push_back(leg);
         }
     }
-    for (const Segment& s : segments)
-        if (!(s.duration() <= kLongestSegment))
+    for (const Segment& s : segments) {
+        const double d = s.duration();
+        const bool moves = s.scaling().distance() > 0.0;
+        if (!(d <= kLongestMove) || (moves && !(d >= kShortestMove)))
             throw TaskFailure(motion_key(static_cast<size_t>(s.index)),
-                              "this move would last " + format_significant(s.duration()) + " s under its limits, more than " +
-                                  format_number(kLongestSegment) + " s: check its speed and accel or the robot's limits");
+                              "this move would last " + format_significant(d) + " s under its limits, " +
+                                  (d > kLongestMove ? "more than " + format_number(kLongestMove)
+                                                    : "less than " + format_number(kShortestMove)) +
+                                  " s: check its speed and accel or the robot's limits");
+    }
     return Trajectory(model, start_q, std::move(segments));
 }
 

@@ -60,8 +60,8 @@ public:
     Extremum maximum(const Quantity& f) const;
     /// The smallest value (as an Extremum of the value itself).
     Extremum minimum(const Quantity& f) const;
-    /// Where f > level, if anywhere.
-    std::optional<Excursion> above(const Quantity& f, double level) const;
+    /// Where f > level: each excursion over it, in time order (none: f stays at or below it).
+    std::vector<Excursion> above(const Quantity& f, double level) const;
     /// The integral of f over the span, f taken as 0 where it is NaN (3-point Gauss–Legendre on each
     /// grid interval: exact for polynomials of degree 5, so to ~1e-10 on this grid).
     double integral(const Quantity& f) const;

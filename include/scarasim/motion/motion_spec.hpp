@@ -62,6 +62,11 @@ struct MotionSpec {
     int grid = 1000;  ///< time_optimal: intervals of the path grid
 };
 
+/// The shortest and the longest a move may take [s]: shorter is no robot's motion (and its profile's
+/// coefficients overflow), longer (about 32 years) is a mistake in its limits.
+inline constexpr double kShortestMove = 1.0e-6;
+inline constexpr double kLongestMove = 1.0e9;
+
 /// The start pose when a task gives none: (0, 90) deg.
 inline Vec2 default_start_q() { return Vec2(0.0, kPi / 2.0); }
 

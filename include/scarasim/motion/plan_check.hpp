@@ -21,7 +21,8 @@ inline constexpr NameTable<ViolationKind, 7> kViolationNames{{{ViolationKind::un
                                                              {ViolationKind::torque, "torque limit"}}};
 inline const char* to_string(ViolationKind kind) { return name_in(kViolationNames, kind); }
 
-/// One kind of violation in one segment (and one joint, where it applies).
+/// One excursion beyond a limit in one segment (and one joint, where it applies): from where it starts to
+/// where the motion is back within the limit.
 struct Violation {
     ViolationKind kind = ViolationKind::unreachable;
     int segment = -1;     ///< index into the trajectory's segments
@@ -36,6 +37,7 @@ struct Violation {
     double value = 0.0;
     double limit = 0.0;       ///< what it is held against (SI); the inner radius for a point in the hole
     bool inner_hole = false;  ///< unreachable: inside the inner hole (else beyond the reach)
+    int more = 0;             ///< further excursions of this kind, joint and segment merged into this one
     /// What it says, without its place: "joint 1 velocity limit: 437.2 deg/s against 415 deg/s from
     /// t = 0.105 s to 0.145 s, worst at t = 0.125 s". The task prefixes "file:line: motion[2] (line): ".
     std::string describe() const;
