@@ -19,6 +19,7 @@
 #include "scarasim/io/input_file.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/io/task_file.hpp"
+#include "json_support.hpp"
 
 namespace fs = std::filesystem;
 
@@ -474,9 +475,16 @@ TEST_F(HostileInput, SummaryJsonIsValidUtf8ForALatin1FileName) {
     EXPECT_EQ(r.code, 1) << r.out;
     const std::string summary = slurp(dir / "out" / "summary.json");
     nlohmann::json parsed;
-    ASSERT_NO_THROW(parsed = nlohmann::json::parse(summary)) << summary;
-    EXPECT_EQ(parsed["status"], "failed");
+    ASSERT_TRUE(test::parse_json_file(dir / "out" / "summary.json", parsed));
+    EXPECT_TRUE(test::is_summary(parsed));
+    EXPECT_EQ(parsed.at("status"), "failed");
+    EXPECT_EQ(parsed.at("exit_code"), 1);
     EXPECT_EQ(invalid_utf8_offset(summary), std::string::npos);
+    // The Latin-1 byte 0xE9 of the name is U+FFFD (EF BF BD) wherever the name appears, the rest kept.
+    EXPECT_EQ(parsed.at("file"), "caf\xEF\xBF\xBD.yaml");
+    const std::string error = parsed.at("error");
+    EXPECT_EQ(error.rfind("caf\xEF\xBF\xBD.yaml:1: start.xy: point (0.9, 0) is outside the workspace", 0), 0u) << error;
+    EXPECT_EQ(parsed.at("task"), "caf\xEF\xBF\xBD");  // the default name: the file's stem
 }
 
 // ---------------------------------------------------------------- the shared reader

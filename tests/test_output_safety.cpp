@@ -22,9 +22,15 @@
 #include <thread>
 #include <vector>
 
+#include "json_support.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
+
+using scarasim::test::is_summary;
+using scarasim::test::Json;
+using scarasim::test::parse_json_file;
 
 const std::string kBinary = SCARASIM_BINARY;
 const std::string kSource = SCARASIM_SOURCE_DIR;
@@ -87,15 +93,6 @@ std::set<std::string> listing(const fs::path& dir) {
     std::set<std::string> names;
     for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
     return names;
-}
-
-// The value of a string key in summary.json ("" when absent), and whether a text occurs in it.
-std::string json_string(const std::string& json, const std::string& key) {
-    const std::string pattern = "\"" + key + "\": \"";
-    const size_t at = json.find(pattern);
-    if (at == std::string::npos) return "";
-    const size_t begin = at + pattern.size();
-    return json.substr(begin, json.find('"', begin) - begin);
 }
 
 bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
@@ -168,10 +165,15 @@ TEST_F(OutputSafety, ConcurrentRunsIntoOneFolderNeverMix) {
         ASSERT_EQ(wait_for(a), 0) << "pair " << pair;  // the second waits for the first: both succeed
         ASSERT_EQ(wait_for(b), 0) << "pair " << pair;
         EXPECT_EQ(listing(folder), (std::set<std::string>{"plan.csv", "sim.csv", "summary.json"})) << "pair " << pair;
-        const std::string summary = slurp(folder / "summary.json");
-        const std::string task = json_string(summary, "task");
-        ASSERT_TRUE(reference.count(task)) << "pair " << pair << ": " << summary;
-        EXPECT_EQ(json_string(summary, "status"), "ok") << "pair " << pair;
+        Json summary;
+        ASSERT_TRUE(parse_json_file(folder / "summary.json", summary)) << "pair " << pair;
+        EXPECT_TRUE(is_summary(summary)) << "pair " << pair;
+        ASSERT_TRUE(summary.at("task").is_string()) << "pair " << pair << ": " << summary.dump(2);
+        const std::string task = summary.at("task");
+        ASSERT_TRUE(reference.count(task)) << "pair " << pair << ": " << summary.dump(2);
+        EXPECT_EQ(summary.at("status"), "ok") << "pair " << pair;
+        EXPECT_EQ(summary.at("exit_code"), 0) << "pair " << pair;
+        EXPECT_EQ(summary.at("file"), config(task + ".yaml")) << "pair " << pair;
         for (const char* f : {"plan.csv", "sim.csv"})
             EXPECT_TRUE(slurp(folder / f) == slurp(reference.at(task) / f)) << "pair " << pair << ": " << f << " of " << task;
         ++last[task];
@@ -211,17 +213,22 @@ TEST_F(OutputSafety, RunKilledAnywhereLeavesThePreviousSetOrNoSummary) {
         if (!fs::exists(folder / "summary.json")) {
             ++without_summary;  // clearly incomplete
         } else {
-            const std::string summary = slurp(folder / "summary.json");
-            if (json_string(summary, "task") == "two_lines") {  // killed before it began: the previous set, whole
+            // A summary that is there is whole (it is renamed into place): it parses.
+            Json summary;
+            ASSERT_TRUE(parse_json_file(folder / "summary.json", summary)) << "round " << round;
+            EXPECT_TRUE(is_summary(summary)) << "round " << round;
+            EXPECT_EQ(summary.at("status"), "ok") << "round " << round;
+            if (summary.at("task") == "two_lines") {  // killed before it began: the previous set, whole
                 ++with_previous;
                 for (const char* f : {"plan.csv", "sim.csv"})
                     EXPECT_TRUE(slurp(folder / f) == slurp(previous / f)) << "round " << round << ": " << f;
             } else {  // finished before the kill: its own set, whole
                 ++completed;
-                EXPECT_EQ(json_string(summary, "task"), "long_swing") << summary;
+                EXPECT_EQ(summary.at("task"), "long_swing") << summary.dump(2);
                 EXPECT_FALSE(fs::exists(folder / "plan.csv")) << "round " << round;
                 const std::string sim = slurp(folder / "sim.csv");
                 EXPECT_EQ(std::count(sim.begin(), sim.end(), '\n'), 200002) << "round " << round;
+                EXPECT_EQ(summary.at("simulation").at("rows"), 200001) << "round " << round;
             }
         }
     }
@@ -263,9 +270,17 @@ TEST_F(OutputSafety, OutputsOfAnEarlierTaskAreRemovedButNotTheUsersFiles) {
     EXPECT_EQ(listing(folder), (std::set<std::string>{"sim.csv", "summary.json", "arm.png", "envelope.png", "joints.png",
                                                       "torques.png", "notes.txt", "my.png", ".hidden", "sim.csv.bak",
                                                       "results"}));
-    const std::string summary = slurp(folder / "summary.json");
-    EXPECT_TRUE(contains(summary, "\"files\": [")) << summary;
-    EXPECT_FALSE(contains(summary, "error.png")) << summary;
+    Json summary;
+    ASSERT_TRUE(parse_json_file(folder / "summary.json", summary));
+    EXPECT_TRUE(is_summary(summary));
+    EXPECT_EQ(summary.at("task"), "free_swing");
+    EXPECT_EQ(summary.at("plots").at("status"), "ok");
+    // Exactly the plots of a free swing, and each of them is in the folder.
+    const std::vector<std::string> files = summary.at("plots").at("files").get<std::vector<std::string>>();
+    EXPECT_EQ(std::set<std::string>(files.begin(), files.end()),
+              (std::set<std::string>{"arm.png", "envelope.png", "joints.png", "torques.png"}))
+        << summary.at("plots").dump();
+    for (const std::string& f : files) EXPECT_TRUE(fs::exists(folder / f)) << f;
 }
 
 TEST_F(OutputSafety, InputErrorsWithAFolderLeaveAFailedSummaryAndNoCsv) {
@@ -278,16 +293,31 @@ TEST_F(OutputSafety, InputErrorsWithAFolderLeaveAFailedSummaryAndNoCsv) {
         const Result r = scarasim("run " + quote(task) + " -o " + quote(folder.string()));
         EXPECT_EQ(r.code, 2) << task << ": " << r.out;
         EXPECT_EQ(listing(folder), (std::set<std::string>{"summary.json", "notes.txt"})) << task;
-        const std::string summary = slurp(folder / "summary.json");
-        EXPECT_EQ(json_string(summary, "status"), "failed") << summary;
-        EXPECT_TRUE(contains(summary, "\"exit_code\": 2")) << summary;
-        EXPECT_FALSE(json_string(summary, "error").empty()) << summary;
+        Json summary;
+        ASSERT_TRUE(parse_json_file(folder / "summary.json", summary)) << task;
+        EXPECT_TRUE(is_summary(summary)) << task;
+        EXPECT_EQ(summary.at("status"), "failed") << task;
+        EXPECT_EQ(summary.at("exit_code"), 2) << task;
+        EXPECT_EQ(summary.at("file"), task);
+        EXPECT_TRUE(summary.at("task").is_null()) << "a task that cannot be read has no name: " << summary.dump(2);
+        ASSERT_TRUE(summary.at("error").is_string()) << summary.dump(2);
+        EXPECT_EQ(summary.at("error").get<std::string>().rfind(task + ":", 0), 0u) << "the error names the file: " << summary.dump(2);
+        EXPECT_TRUE(contains(r.out, summary.at("error").get<std::string>())) << "the message printed: " << r.out;
+        EXPECT_FALSE(summary.contains("plan") || summary.contains("simulation")) << summary.dump(2);
+        EXPECT_EQ(summary.at("plots").at("status"), "skipped") << summary.dump(2);
     }
     // Invalid only once it is planned (too many rows): no CSV either.
     const fs::path late = write("late.yaml", "name: late\nstart: {q: [0, 90]}\nmotion: [{type: dwell, duration: 100}]\n"
                                              "simulate: {rate: 100000}\n");
     EXPECT_EQ(scarasim("run " + quote(late.string()) + " -q -o " + quote(folder.string())).code, 2);
     EXPECT_EQ(listing(folder), (std::set<std::string>{"summary.json", "notes.txt"}));
+    Json summary;
+    ASSERT_TRUE(parse_json_file(folder / "summary.json", summary));
+    EXPECT_TRUE(is_summary(summary));
+    EXPECT_EQ(summary.at("task"), "late");  // read, then found invalid: it has its name
+    EXPECT_EQ(summary.at("status"), "failed");
+    EXPECT_EQ(summary.at("exit_code"), 2);
+    EXPECT_FALSE(summary.contains("simulation")) << summary.dump(2);
     // Without -o the folder of an unreadable task is unknown: nothing is touched.
     fs::create_directories(dir / "cwd");
     EXPECT_EQ(scarasim("run missing.yaml", "cd " + quote(path("cwd")) + " &&").code, 2);
@@ -391,10 +421,13 @@ TEST_F(OutputSafety, DiskFullIsExitOneAndSaysSo) {
     EXPECT_FALSE(fs::exists(folder / "plan.csv"));
     EXPECT_FALSE(fs::exists(folder / "sim.csv"));  // the earlier task's is gone too
     ASSERT_TRUE(fs::exists(folder / "summary.json"));  // there is room for it once the temporaries are gone
-    const std::string summary = slurp(folder / "summary.json");
-    EXPECT_EQ(json_string(summary, "status"), "failed") << summary;
-    EXPECT_TRUE(contains(json_string(summary, "error"), "disk full")) << summary;
-    EXPECT_EQ(json_string(summary, "task"), "two_lines") << summary;
+    Json summary;
+    ASSERT_TRUE(parse_json_file(folder / "summary.json", summary));
+    EXPECT_TRUE(is_summary(summary));
+    EXPECT_EQ(summary.at("status"), "failed") << summary.dump(2);
+    EXPECT_EQ(summary.at("exit_code"), 1) << summary.dump(2);
+    EXPECT_TRUE(contains(summary.at("error").get<std::string>(), "disk full")) << summary.dump(2);
+    EXPECT_EQ(summary.at("task"), "two_lines") << summary.dump(2);
     if (!gnuplot_available()) return;
     // CSVs that fit and plots that do not: the run fails, it does not skip them.
     r = scarasim("run " + quote(config("free_swing.yaml")) + " -q -o " + quote(folder.string()));
@@ -402,7 +435,11 @@ TEST_F(OutputSafety, DiskFullIsExitOneAndSaysSo) {
     EXPECT_TRUE(contains(r.out, "disk full")) << r.out;
     expect_no_temporaries(folder);
     if (fs::exists(folder / "summary.json")) {
-        EXPECT_EQ(json_string(slurp(folder / "summary.json"), "status"), "failed");
+        Json after;
+        ASSERT_TRUE(parse_json_file(folder / "summary.json", after));
+        EXPECT_EQ(after.at("status"), "failed") << after.dump(2);
+        EXPECT_EQ(after.at("exit_code"), 1) << after.dump(2);
+        EXPECT_TRUE(contains(after.at("error").get<std::string>(), "disk full")) << after.dump(2);
     }
 }
 
@@ -429,15 +466,27 @@ TEST_F(OutputSafety, MissingOrFailingGnuplotSkipsThePlotsNotTheRun) {
         EXPECT_EQ(r.code, 0) << reason << ": " << r.out;
         EXPECT_TRUE(contains(r.out, "scarasim: warning: plots skipped: " + reason)) << r.out;
         EXPECT_EQ(listing(folder), (std::set<std::string>{"plan.csv", "sim.csv", "summary.json"})) << reason;
-        const std::string summary = slurp(folder / "summary.json");
-        EXPECT_EQ(json_string(summary, "status"), "ok") << summary;
-        EXPECT_TRUE(contains(summary, "\"plots\": {\n    \"status\": \"skipped\",\n    \"reason\": \"" + reason)) << summary;
+        Json summary;
+        ASSERT_TRUE(parse_json_file(folder / "summary.json", summary)) << reason;
+        EXPECT_TRUE(is_summary(summary)) << reason;
+        EXPECT_EQ(summary.at("status"), "ok") << reason;
+        EXPECT_EQ(summary.at("exit_code"), 0) << reason;
+        const Json& plots = summary.at("plots");
+        EXPECT_EQ(plots.at("status"), "skipped") << plots.dump();
+        EXPECT_EQ(plots.at("reason").get<std::string>().rfind(reason, 0), 0u) << plots.dump();
+        EXPECT_FALSE(plots.contains("files")) << plots.dump();
+        EXPECT_TRUE(contains(r.out, "scarasim: warning: plots skipped: " + plots.at("reason").get<std::string>()))
+            << "the reason printed is the reason recorded: " << r.out;
     }
     // Off by request: said so in summary.json; --animate then warns that it does nothing.
     const Result r = scarasim("run " + quote(config("two_lines.yaml")) + " --no-plots --animate -q -o " + quote(path("off")));
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_TRUE(contains(r.out, "scarasim: warning: --animate has no effect")) << r.out;
-    EXPECT_TRUE(contains(slurp(dir / "off" / "summary.json"), "\"status\": \"disabled\"")) << r.out;
+    Json off;
+    ASSERT_TRUE(parse_json_file(dir / "off" / "summary.json", off));
+    EXPECT_TRUE(is_summary(off));
+    EXPECT_EQ(off.at("status"), "ok");
+    EXPECT_EQ(off.at("plots"), (Json{{"status", "disabled"}, {"reason", "--no-plots"}})) << off.at("plots").dump();
     // scarasim envelope asks for nothing but the plot: there, no gnuplot is a failure (exit 1), said plainly.
     const Result env = scarasim("envelope -o " + quote(path("env.png")), "PATH=" + quote((fake / "0").string()));
     EXPECT_EQ(env.code, 1) << env.out;
