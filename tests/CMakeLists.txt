@@ -24,4 +24,6 @@ target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nloh
 target_compile_definitions(scarasim_tests PRIVATE
   SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARASIM_BINARY="$<TARGET_FILE:scarasim>")
 add_dependencies(scarasim_tests scarasim)
-gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60)
+# NO_PRETTY_VALUES: ctest names are GoogleTest's own (".../adams", ".../line_grid1000", from each suite's
+# name generator), without the printed parameter appended ("... # GetParam() = ...").
+gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)

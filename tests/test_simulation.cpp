@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
+#include <string>
 
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/motion/planner.hpp"
@@ -8,6 +10,12 @@
 #include "test_support.hpp"
 
 namespace scarasim {
+
+// The integrator method as GoogleTest prints a parameter ("adams", not "4-byte object <01-00 00-00>").
+// In namespace scarasim, where argument-dependent lookup finds it; inline: defined in this file only.
+inline const char* method_name(CvodeIntegrator::Method m) { return m == CvodeIntegrator::Method::bdf ? "bdf" : "adams"; }
+inline void PrintTo(CvodeIntegrator::Method m, std::ostream* os) { *os << method_name(m); }
+
 namespace {
 
 // Independent reference: classical fixed-step RK4 on the same ODE, written here.
@@ -61,7 +69,7 @@ TEST_P(FreeSwing, SourceExampleMatchesRk4Reference) {
 
 INSTANTIATE_TEST_SUITE_P(BothMethods, FreeSwing,
                          ::testing::Values(CvodeIntegrator::Method::bdf, CvodeIntegrator::Method::adams),
-                         [](const auto& info) { return info.param == CvodeIntegrator::Method::bdf ? "bdf" : "adams"; });
+                         [](const auto& info) { return std::string(method_name(info.param)); });
 
 // Adams, the method for this non-stiff problem (BDF at the same rtol drifts ~6e-8: it damps).
 TEST(Simulation, FreeSwingConservesEnergy) {

@@ -125,6 +125,11 @@ struct Bad {
     int line;             // expected line (0: not checked)
 };
 
+// How GoogleTest prints a case (instead of its 88 bytes): its name, format and text.
+void PrintTo(const Bad& b, std::ostream* os) {
+    *os << b.name << " (" << (b.format == TaskFormat::yaml ? "yaml" : "ini") << "): " << ::testing::PrintToString(b.text);
+}
+
 class MalformedTask : public ::testing::TestWithParam<Bad> {};
 
 TEST_P(MalformedTask, IsRejectedNamingKeyAndLine) {

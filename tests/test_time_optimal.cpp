@@ -49,7 +49,16 @@ Planned plan(const std::string& motion) {
 
 const char* kLine = "  - {type: line, to: [0.40, 0.15], profile: time_optimal}\n";
 
-class TimeOptimalOnPaths : public ::testing::TestWithParam<std::tuple<const char*, int, double>> {};
+// (motion, grid, tolerance); std::string so that GoogleTest prints the motion, not a pointer.
+using PathCase = std::tuple<std::string, int, double>;
+class TimeOptimalOnPaths : public ::testing::TestWithParam<PathCase> {};
+
+// "line_grid1000": the motion's type and the grid.
+std::string path_case_name(const ::testing::TestParamInfo<PathCase>& info) {
+    const std::string& motion = std::get<0>(info.param);
+    const size_t begin = motion.find("type: ") + 6, end = motion.find(',', begin);
+    return motion.substr(begin, end - begin) + "_grid" + std::to_string(std::get<1>(info.param));
+}
 
 // Limits hold at every output sample, and at almost every instant one of them is active (as
 // optimality requires) up to the discretisation: within an interval of the grid the active limit's
@@ -83,7 +92,8 @@ INSTANTIATE_TEST_SUITE_P(
                       std::make_tuple("type: joint, to: {q: [60, 30]}", 4000, 2.5e-3),
                       std::make_tuple("type: arc, center: [0.30, -0.15], to: [0.30, -0.05]", 1000, 1e-2),
                       std::make_tuple("type: polyline, points: [[0.40, 0.10], [0.20, 0.30]], corner_radius: 0.05", 1000, 2e-2),
-                      std::make_tuple("type: polyline, points: [[0.40, 0.10], [0.20, 0.30]], corner_radius: 0.05", 4000, 5e-3)));
+                      std::make_tuple("type: polyline, points: [[0.40, 0.10], [0.20, 0.30]], corner_radius: 0.05", 4000, 5e-3)),
+    path_case_name);
 
 // The best trapezoid on the same path: the shortest rest-to-rest trapezoid in path speed whose every
 // sample respects the limits, searched over the cruise speed and, for each, the largest acceleration.
