@@ -19,6 +19,7 @@ add_executable(scarasim_tests
   test_end_to_end.cpp
   test_hostile_input.cpp
   test_output_safety.cpp
+  test_io.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(scarasim_tests PRIVATE
