@@ -22,6 +22,7 @@ add_executable(scarasim_tests
   test_io.cpp
   test_workspace.cpp
   test_batch.cpp
+  test_control.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(scarasim_tests PRIVATE
