@@ -466,6 +466,12 @@ TEST(JsonOutput, StringsAreValidUtf8WhateverTheInput) {
     EXPECT_NE(text.find("ok \xc3\xa9 \xf0\x9f\x98\x80 \"q\" \\"), std::string::npos);  // valid UTF-8 kept as it is
     EXPECT_EQ(invalid_utf8_offset(text), std::string::npos);
     EXPECT_TRUE(parsed.contains("k\xEF\xBF\xBDy"));
+    // The whole value: one U+FFFD for each byte that is not valid UTF-8, everything else as it was.
+    const std::string R = "\xEF\xBF\xBD";
+    EXPECT_EQ(text, "caf" + R + " \x01\x1f tab\t " + R + R + " " + R + R + " " + R + R + R + " " + R + R + R + R +
+                        " ok \xc3\xa9 \xf0\x9f\x98\x80 \"q\" \\");
+    EXPECT_EQ(parsed.at("k\xEF\xBF\xBDy"), 1.0);
+    EXPECT_EQ(parsed.size(), 2u);
 }
 
 TEST_F(HostileInput, SummaryJsonIsValidUtf8ForALatin1FileName) {
