@@ -19,13 +19,19 @@ add_executable(scarasim_tests
   test_end_to_end.cpp
   test_hostile_input.cpp
   test_output_safety.cpp
+  test_io.cpp
+  test_workspace.cpp
+  test_batch.cpp
+  test_control.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json scarasim_warnings)
 target_link_libraries(scarasim_tests PRIVATE ${SCARASIM_SUNDIALS})  # test_sundials_parts.cpp: SUNDIALS' headers
 target_compile_definitions(scarasim_tests PRIVATE
   SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARASIM_BINARY="$<TARGET_FILE:scarasim>")
 add_dependencies(scarasim_tests scarasim)
-gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60)
+# NO_PRETTY_VALUES: ctest names are GoogleTest's own (".../adams", ".../line_grid1000", from each suite's
+# name generator), without the printed parameter appended ("... # GetParam() = ...").
+gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
 
 # The installed package: find_package(scarasim) from a consumer project, against an install prefix.
 add_test(NAME InstalledPackage.AConsumerProjectFindsAndUsesIt

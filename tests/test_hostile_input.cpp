@@ -20,6 +20,7 @@
 #include "scarasim/io/input_file.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/io/task_file.hpp"
+#include "json_support.hpp"
 
 namespace fs = std::filesystem;
 
@@ -466,6 +467,12 @@ TEST(JsonOutput, StringsAreValidUtf8WhateverTheInput) {
     EXPECT_NE(text.find("ok \xc3\xa9 \xf0\x9f\x98\x80 \"q\" \\"), std::string::npos);  // valid UTF-8 kept as it is
     EXPECT_EQ(invalid_utf8_offset(text), std::string::npos);
     EXPECT_TRUE(parsed.contains("k\xEF\xBF\xBDy"));
+    // The whole value: one U+FFFD for each byte that is not valid UTF-8, everything else as it was.
+    const std::string R = "\xEF\xBF\xBD";
+    EXPECT_EQ(text, "caf" + R + " \x01\x1f tab\t " + R + R + " " + R + R + " " + R + R + R + " " + R + R + R + R +
+                        " ok \xc3\xa9 \xf0\x9f\x98\x80 \"q\" \\");
+    EXPECT_EQ(parsed.at("k\xEF\xBF\xBDy"), 1.0);
+    EXPECT_EQ(parsed.size(), 2u);
 }
 
 TEST_F(HostileInput, SummaryJsonIsValidUtf8ForALatin1FileName) {
@@ -475,9 +482,16 @@ TEST_F(HostileInput, SummaryJsonIsValidUtf8ForALatin1FileName) {
     EXPECT_EQ(r.code, 1) << r.out;
     const std::string summary = slurp(dir / "out" / "summary.json");
     nlohmann::json parsed;
-    ASSERT_NO_THROW(parsed = nlohmann::json::parse(summary)) << summary;
-    EXPECT_EQ(parsed["status"], "failed");
+    ASSERT_TRUE(test::parse_json_file(dir / "out" / "summary.json", parsed));
+    EXPECT_TRUE(test::is_summary(parsed));
+    EXPECT_EQ(parsed.at("status"), "failed");
+    EXPECT_EQ(parsed.at("exit_code"), 1);
     EXPECT_EQ(invalid_utf8_offset(summary), std::string::npos);
+    // The Latin-1 byte 0xE9 of the name is U+FFFD (EF BF BD) wherever the name appears, the rest kept.
+    EXPECT_EQ(parsed.at("file"), "caf\xEF\xBF\xBD.yaml");
+    const std::string error = parsed.at("error");
+    EXPECT_EQ(error.rfind("caf\xEF\xBF\xBD.yaml:1: start.xy: point (0.9, 0) is outside the workspace", 0), 0u) << error;
+    EXPECT_EQ(parsed.at("task"), "caf\xEF\xBF\xBD");  // the default name: the file's stem
 }
 
 // ---------------------------------------------------------------- the shared reader
