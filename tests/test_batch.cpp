@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "cli.hpp"
+#include "binary_support.hpp"
 #include "scarasim/app/batch.hpp"
 #include "scarasim/core/error.hpp"
 
@@ -21,19 +21,8 @@ namespace fs = std::filesystem;
 namespace scarasim {
 namespace {
 
-struct CliResult {
-    int code;
-    std::string out, err;
-};
-
-CliResult cli(std::vector<std::string> args) {
-    args.insert(args.begin(), "scarasim");
-    std::vector<const char*> argv;
-    for (const auto& a : args) argv.push_back(a.c_str());
-    std::ostringstream out, err;
-    const int code = run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-    return {code, out.str(), err.str()};
-}
+using test::CliResult;
+CliResult cli(std::vector<std::string> args) { return test::run_cli_in_process(std::move(args)); }
 
 // Texts that are not i/N with 1 <= i <= N. (The ones parse_shard itself accepts are in the next list.)
 const std::vector<std::string> kRefused = {
@@ -84,7 +73,7 @@ TEST(Shard, ParseShardRefusesWhatIsNotIOfN) {
 // KNOWN BUG (reported, not fixed here: src/ is the lead's): parse_shard accepts a leading '+' or white
 // space before either number (" 3/8", "3/+8"), because std::stoi does; the command line refuses these only
 // because cli.cpp checks the digits before calling it. Enable this test with the fix in parse_shard.
-TEST(Shard, DISABLED_ParseShardRefusesSignsAndSpacesToo) {
+TEST(Shard, ParseShardRefusesSignsAndSpacesToo) {
     for (const std::string& text : kSignsAndSpaces) expect_refused(text);
 }
 

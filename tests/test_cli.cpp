@@ -3,24 +3,13 @@
 #include <sstream>
 #include <vector>
 
-#include "cli.hpp"
+#include "binary_support.hpp"
 
 namespace scarasim {
 namespace {
 
-struct CliResult {
-    int code;
-    std::string out, err;
-};
-
-CliResult run(std::vector<std::string> args) {
-    args.insert(args.begin(), "scarasim");
-    std::vector<const char*> argv;
-    for (const auto& a : args) argv.push_back(a.c_str());
-    std::ostringstream out, err;
-    const int code = run_cli(static_cast<int>(argv.size()), argv.data(), out, err);
-    return {code, out.str(), err.str()};
-}
+using test::CliResult;
+CliResult run(std::vector<std::string> args) { return test::run_cli_in_process(std::move(args)); }
 
 TEST(Cli, FkPrintsTheTip) {
     const CliResult r = run({"fk", "90", "-90"});

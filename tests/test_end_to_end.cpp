@@ -16,6 +16,7 @@
 #include <sstream>
 #include <vector>
 
+#include "binary_support.hpp"
 #include "json_support.hpp"
 #include "scarasim/io/task_file.hpp"
 
@@ -30,36 +31,12 @@ using scarasim::test::Json;
 using scarasim::test::keys_of;
 using scarasim::test::parse_json_file;
 
-const std::string kBinary = SCARASIM_BINARY;
-const std::string kSource = SCARASIM_SOURCE_DIR;
+using namespace scarasim::test;
 
-struct Result {
-    int code;
-    std::string out;  // stdout and stderr together
-};
-
-std::string quote(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
-
+// scarasim with these arguments (in `cwd`, if given), stdout and stderr together.
 Result scarasim(const std::string& args, const fs::path& cwd = {}) {
-    const std::string command =
-        (cwd.empty() ? std::string() : "cd " + quote(cwd.string()) + " && ") + quote(kBinary) + " " + args + " 2>&1";
-    FILE* pipe = popen(command.c_str(), "r");
-    EXPECT_NE(pipe, nullptr);
-    std::string out;
-    std::array<char, 4096> buffer{};
-    size_t n;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
+    return run_shell((cwd.empty() ? std::string() : "cd " + quote(cwd.string()) + " && ") + quote(kBinary) + " " + args +
+                     " 2>&1");
 }
 
 // A CSV file of numbers as scarasim writes them (header, then rows of plain decimals, empty cells as
@@ -126,25 +103,10 @@ std::string error_line(const std::string& output) {
     return "";
 }
 
-class EndToEnd : public ::testing::Test {
+class EndToEnd : public TempFolderTest {
 protected:
-    fs::path dir;
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir = fs::temp_directory_path() / ("scarasim-e2e-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override {
-        if (!HasFailure()) fs::remove_all(dir);
-    }
     std::string config(const std::string& name) const { return quote(kSource + "/configs/" + name); }
     std::string out(const std::string& name) const { return quote((dir / name).string()); }
-    fs::path write(const std::string& name, const std::string& text) const {
-        const fs::path p = dir / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
 };
 
 TEST_F(EndToEnd, DemoWritesEveryOutput) {

@@ -20,6 +20,7 @@
 #include "scarasim/io/input_file.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/io/task_file.hpp"
+#include "binary_support.hpp"
 #include "json_support.hpp"
 
 namespace fs = std::filesystem;
@@ -27,36 +28,11 @@ namespace fs = std::filesystem;
 namespace scarasim {
 namespace {
 
-const std::string kBinary = SCARASIM_BINARY;
-const std::string kSource = SCARASIM_SOURCE_DIR;
-
-std::string quote(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
-
-struct Result {
-    int code;
-    std::string out;  // stdout and stderr together
-};
+using namespace scarasim::test;
 
 // Runs the binary in `cwd` with stdin closed, so that nothing can wait for input.
 Result scarasim(const std::string& args, const fs::path& cwd) {
-    const std::string command = "cd " + quote(cwd.string()) + " && " + quote(kBinary) + " " + args + " 2>&1 </dev/null";
-    FILE* pipe = popen(command.c_str(), "r");
-    EXPECT_NE(pipe, nullptr);
-    std::string out;
-    std::array<char, 4096> buffer{};
-    size_t n;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
+    return run_shell("cd " + quote(cwd.string()) + " && " + quote(kBinary) + " " + args + " 2>&1 </dev/null");
 }
 
 std::string repeat(const std::string& s, size_t n) {
@@ -95,23 +71,8 @@ std::string garbage(size_t n, bool with_nul) {
     return s;
 }
 
-class HostileInput : public ::testing::Test {
+class HostileInput : public TempFolderTest {
 protected:
-    fs::path dir;
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir = fs::temp_directory_path() / ("scarasim-hostile-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override {
-        if (!HasFailure()) fs::remove_all(dir);
-    }
-    fs::path write(const std::string& name, const std::string& text) const {
-        const fs::path p = dir / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
     // Every error of the command line starts "scarasim: error: ", and none is an internal error.
     static void expect_clean_error(const Result& r, const std::string& what) {
         EXPECT_EQ(r.code, 2) << what << ": " << r.out;

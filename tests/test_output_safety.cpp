@@ -22,6 +22,7 @@
 #include <thread>
 #include <vector>
 
+#include "binary_support.hpp"
 #include "json_support.hpp"
 
 namespace fs = std::filesystem;
@@ -32,31 +33,11 @@ using scarasim::test::is_summary;
 using scarasim::test::Json;
 using scarasim::test::parse_json_file;
 
-const std::string kBinary = SCARASIM_BINARY;
-const std::string kSource = SCARASIM_SOURCE_DIR;
-
-struct Result {
-    int code;
-    std::string out;  // stdout and stderr together unless the command redirects them
-};
-
-std::string quote(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
+using namespace scarasim::test;
 
 // Runs "[env] scarasim args" through the shell; `redirect` defaults to both streams into the result.
 Result scarasim(const std::string& args, const std::string& env = "", const std::string& redirect = "2>&1") {
-    const std::string command = env + (env.empty() ? "" : " ") + quote(kBinary) + " " + args + " " + redirect;
-    FILE* pipe = popen(command.c_str(), "r");
-    EXPECT_NE(pipe, nullptr);
-    std::string out;
-    std::array<char, 4096> buffer{};
-    size_t n;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+    return run_shell(env + (env.empty() ? "" : " ") + quote(kBinary) + " " + args + " " + redirect);
 }
 
 // Starts scarasim with these arguments, output to /dev/null; returns its pid.
@@ -82,11 +63,6 @@ int wait_for(pid_t pid) {
     while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
     }
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 std::set<std::string> listing(const fs::path& dir) {
@@ -116,18 +92,8 @@ start: {q: [18, 18]}
 simulate: {controller: none, duration: 200, rate: 1000}
 )";
 
-class OutputSafety : public ::testing::Test {
+class OutputSafety : public TempFolderTest {
 protected:
-    fs::path dir;
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir = fs::temp_directory_path() / ("scarasim-safety-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override {
-        if (!HasFailure()) fs::remove_all(dir);
-    }
     std::string config(const std::string& name) const { return kSource + "/configs/" + name; }
     std::string path(const std::string& name) const { return (dir / name).string(); }
     fs::path write(const std::string& name, const std::string& text) const {

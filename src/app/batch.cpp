@@ -1,5 +1,8 @@
 #include "scarasim/app/batch.hpp"
 
+#include <charconv>
+#include <string_view>
+
 #include <atomic>
 #include <filesystem>
 #include <optional>
@@ -18,18 +21,19 @@
 namespace scarasim {
 
 void parse_shard(const std::string& text, BatchOptions& options) {
+    // Digits only on both sides of one '/': no signs, spaces, hex or exponents.
+    auto whole = [](std::string_view digits, int& value) {
+        const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), value);
+        return !digits.empty() && digits.front() != '-' && ec == std::errc() && end == digits.data() + digits.size();
+    };
     const size_t slash = text.find('/');
-    try {
-        if (slash == std::string::npos) throw std::invalid_argument("");
-        size_t used_i = 0, used_n = 0;
-        const int i = std::stoi(text.substr(0, slash), &used_i);
-        const int n = std::stoi(text.substr(slash + 1), &used_n);
-        if (used_i != slash || used_n != text.size() - slash - 1 || n < 1 || i < 1 || i > n) throw std::invalid_argument("");
-        options.shard_index = i;
-        options.shard_count = n;
-    } catch (const std::exception&) {
+    int i = 0, n = 0;
+    const std::string_view all(text);
+    if (slash == std::string::npos || !whole(all.substr(0, slash), i) || !whole(all.substr(slash + 1), n) || n < 1 ||
+        i < 1 || i > n)
         throw InputError("--shard", "'" + text + "' is not i/N with 1 <= i <= N (e.g. 3/8)");
-    }
+    options.shard_index = i;
+    options.shard_count = n;
 }
 
 namespace {
@@ -46,10 +50,12 @@ std::string cell(const std::optional<double>& v) { return v ? format_number(*v) 
 
 const char* status_of(int exit_code) { return exit_code == 0 ? "ok" : exit_code == 2 ? "invalid" : "failed"; }
 
+// A text cell (RFC 4180): quoted where it holds a comma, a quote or a line break (LF or CR), each line
+// break written as a space so that a row stays one line.
 std::string csv_text(const std::string& s) {
-    if (s.find_first_of(",\"\n") == std::string::npos) return s;
+    if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
     std::string out = "\"";
-    for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
+    for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' || c == '\r' ? ' ' : c);
     return out + "\"";
 }
 

@@ -378,15 +378,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     batch->callback([&] {
         action = [&] {
             if (!batch_jobs.empty()) batch_options.jobs = static_cast<int>(strict_integer("batch -j", batch_jobs, 1, 256));
-            if (batch->count("--shard")) {
-                const size_t slash = shard.find('/');
-                const auto digits = [](const std::string& t) {
-                    return !t.empty() && t.size() <= 9 && std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
-                };
-                if (slash == std::string::npos || !digits(shard.substr(0, slash)) || !digits(shard.substr(slash + 1)))
-                    throw InputError("--shard", "'" + shard + "' is not i/N with 1 <= i <= N (e.g. 3/8)");
-                parse_shard(shard, batch_options);
-            }
+            if (batch->count("--shard")) parse_shard(shard, batch_options);
             batch_options.plots = batch_plots;
             batch_options.progress = isatty(2) != 0;
             return run_batch(batch_files, batch_options, out, err);
