@@ -170,6 +170,17 @@ TrajectorySample Trajectory::sample(double t) const {
     return sample_segment(i, t - segments_[i].start_time);
 }
 
+std::vector<double> Trajectory::breakpoints() const {
+    std::vector<double> times;
+    const double end = duration();
+    for (const Segment& s : segments_)
+        for (double local : s.breakpoints()) {
+            const double t = s.start_time + local;
+            if (t > 0.0 && t < end && (times.empty() || t > times.back())) times.push_back(t);
+        }
+    return times;
+}
+
 Vec2 Trajectory::end_q() const {
     if (segments_.empty()) return start_q_;
     return sample_segment(segments_.size() - 1, segments_.back().duration()).q;

@@ -8,6 +8,11 @@ Controller::Controller(ControllerKind kind, const RobotModel& model, Vec2 kp, Ve
                        Vec2 rest_q)
     : kind_(kind), model_(model), kp_(kp), kd_(kd), reference_(reference), rest_q_(rest_q) {}
 
+std::vector<double> Controller::breakpoints() const {
+    if (kind_ == ControllerKind::none || !reference_) return {};
+    return reference_->breakpoints();
+}
+
 TrajectorySample Controller::reference(double t) const {
     if (reference_) return reference_->sample(t);
     TrajectorySample rest;

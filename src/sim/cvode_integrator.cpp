@@ -45,6 +45,7 @@ struct CvodeIntegrator::Impl {
     double rtol, atol;
     int method;
     long max_steps = 100000;
+    IntegratorStats before_restarts;  ///< what CVODE counted before its last restart
 
     explicit Impl(OdeSystem& s) : system(s) {}
 
@@ -86,6 +87,7 @@ void CvodeIntegrator::reset(double t0, const double* y0) {
     d.cvode.reset(check_pointer(CVodeCreate(d.method, d.context.get()), "CVodeCreate"));
     void* mem = d.cvode.get();
     d.messages.listen_to_cvode(mem);
+    d.before_restarts = {};
     check_flag(CVodeInit(mem, &Impl::rhs, t0, d.y.get()), "CVodeInit");
     check_flag(CVodeSetUserData(mem, &d), "CVodeSetUserData");
     check_flag(CVodeSStolerances(mem, d.rtol, d.atol), "CVodeSStolerances");
@@ -93,6 +95,31 @@ void CvodeIntegrator::reset(double t0, const double* y0) {
     check_flag(CVodeSetMaxNumSteps(mem, d.max_steps), "CVodeSetMaxNumSteps");
     if (d.system.root_count() > 0) check_flag(CVodeRootInit(mem, d.system.root_count(), &Impl::roots), "CVodeRootInit");
     d.initialised = true;
+}
+
+void CvodeIntegrator::restart(double t0, const double* y0) {
+    Impl& d = *impl_;
+    if (!d.initialised) throw std::logic_error("CvodeIntegrator::restart before reset");
+    d.before_restarts = stats();  // CVodeReInit sets CVODE's counters to 0
+    std::copy(y0, y0 + d.system.size(), N_VGetArrayPointer(d.y.get()));
+    check_flag(CVodeReInit(d.cvode.get(), t0, d.y.get()), "CVodeReInit");
+}
+
+void CvodeIntegrator::set_stop_time(double t_stop) {
+    if (!impl_->initialised) throw std::logic_error("CvodeIntegrator::set_stop_time before reset");
+    check_flag(CVodeSetStopTime(impl_->cvode.get(), t_stop), "CVodeSetStopTime");
+}
+
+double CvodeIntegrator::current_time() const {
+    real t = 0.0;
+    check_flag(CVodeGetCurrentTime(impl_->cvode.get(), &t), "CVodeGetCurrentTime");
+    return t;
+}
+
+void CvodeIntegrator::state_at(double t, double* y) const {
+    Impl& d = *impl_;
+    check_flag(CVodeGetDky(d.cvode.get(), t, 0, d.y.get()), "CVodeGetDky");
+    std::copy(N_VGetArrayPointer(d.y.get()), N_VGetArrayPointer(d.y.get()) + d.system.size(), y);
 }
 
 CvodeIntegrator::Outcome CvodeIntegrator::advance(double t_out, double& t, double* y, int* root_signs) {
@@ -122,6 +149,12 @@ IntegratorStats CvodeIntegrator::stats() const {
     check_flag(CVodeGetNumErrTestFails(mem, &s.error_test_failures), "CVodeGetNumErrTestFails");
     check_flag(CVodeGetNumNonlinSolvConvFails(mem, &s.nonlinear_failures), "CVodeGetNumNonlinSolvConvFails");
     s.rhs_evaluations += lin_rhs;
+    const IntegratorStats& b = impl_->before_restarts;
+    s.steps += b.steps;
+    s.rhs_evaluations += b.rhs_evaluations;
+    s.jacobian_evaluations += b.jacobian_evaluations;
+    s.error_test_failures += b.error_test_failures;
+    s.nonlinear_failures += b.nonlinear_failures;
     return s;
 }
 

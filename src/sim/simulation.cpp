@@ -14,7 +14,7 @@ ArmOde::ArmOde(const RobotModel& plant, const Controller& controller, bool joint
     : plant_(plant), controller_(controller), limits_(joint_limit_roots), band_(band) {}
 
 double joint_limit_tolerance(const SimulationOptions& options) {
-    return options.joint_limit_tolerance.value_or(std::max(1.0e-6, 100.0 * options.rtol));
+    return options.joint_limit_tolerance.value_or(std::clamp(1.0e4 * options.rtol, 1.0e-5, 1.0e-3));
 }
 
 Vec2 ArmOde::saturate(const Vec2& tau) const {
@@ -88,24 +88,69 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
     const long n = static_cast<long>(std::floor(options.duration * options.rate + 1e-9));
     const bool extra_end = options.duration - static_cast<double>(n) / options.rate > 1e-9 / options.rate;
     result.rows.reserve(static_cast<size_t>(n) + 2);
+    // Where the commanded torque is not smooth, the integration stops exactly and restarts the method,
+    // so that no step (and no multistep history) straddles the kink.
+    // Breakpoints closer than 1e-9 s (relative) to the one before are one: CVODE cannot stop twice there.
+    std::vector<double> breaks;
+    if (options.restart_at_breakpoints)
+        for (double b : controller.breakpoints())
+            if (b > 0.0 && b < options.duration && (breaks.empty() || b > breaks.back() + 1e-9 * std::max(1.0, b)))
+                breaks.push_back(b);
+    size_t next_break = 0;
+    // A root (a joint past its limit) ends the run: the event, and true.
+    auto stop_at = [&](const CvodeIntegrator::Outcome outcome, double t, const int* signs) {
+        if (outcome != CvodeIntegrator::Outcome::root) return false;
+        for (int i = 0; i < 4; ++i) {
+            if (signs[i] == 0) continue;
+            const int joint = i / 2;
+            const double position = i % 2 == 0 ? plant.q_min()[joint] : plant.q_max()[joint];
+            result.limit_event = JointLimitEvent{t, joint, position, y[2 + joint]};
+            break;
+        }
+        return true;
+    };
     record(0.0);
     try {
-        for (long k = 1; k <= n + (extra_end ? 1 : 0); ++k) {
+        // The solver never steps past the next breakpoint (or the end); there it restarts, with the next
+        // as its stop (a stop time stays set across CVODE's re-initialisation: one is always set).
+        auto next_stop = [&] { return next_break < breaks.size() ? breaks[next_break] : options.duration; };
+        if (!breaks.empty()) integrator.set_stop_time(next_stop());
+        auto pass_break = [&](double t) {
+            integrator.restart(t, y);
+            ++next_break;
+            integrator.set_stop_time(next_stop());
+        };
+        const double gap = 1e-9;  // relative: a breakpoint this close to an output time is at it
+        bool stopped = false;
+        for (long k = 1; k <= n + (extra_end ? 1 : 0) && !stopped; ++k) {
             const double t_out = k <= n ? static_cast<double>(k) / options.rate : options.duration;
             double t = 0.0;
             int signs[4] = {0, 0, 0, 0};
-            const auto outcome = integrator.advance(t_out, t, y, signs);
-            record(t);
-            if (outcome == CvodeIntegrator::Outcome::root) {
-                for (int i = 0; i < 4; ++i) {
-                    if (signs[i] == 0) continue;
-                    const int joint = i / 2;
-                    const double position = i % 2 == 0 ? plant.q_min()[joint] : plant.q_max()[joint];
-                    result.limit_event = JointLimitEvent{t, joint, position, y[2 + joint]};
-                    break;
+            while (!stopped && next_break < breaks.size() && breaks[next_break] < t_out - gap * std::max(1.0, t_out)) {
+                const double b = breaks[next_break];
+                if (integrator.current_time() >= b * (1.0 - gap)) {  // a step already ended on it
+                    integrator.state_at(b, y);
+                    pass_break(b);
+                    continue;
                 }
-                break;
+                const auto outcome = integrator.advance(b, t, y, signs);
+                if ((stopped = stop_at(outcome, t, signs))) record(t);
+                else pass_break(t);
             }
+            if (stopped) break;
+            const bool on_break =
+                next_break < breaks.size() && breaks[next_break] <= t_out + gap * std::max(1.0, t_out);
+            CvodeIntegrator::Outcome outcome = CvodeIntegrator::Outcome::reached;
+            if (on_break && integrator.current_time() >= breaks[next_break] * (1.0 - gap)) {
+                integrator.state_at(breaks[next_break], y);
+                t = breaks[next_break];
+            } else {
+                outcome = integrator.advance(on_break ? breaks[next_break] : t_out, t, y, signs);
+            }
+            if (on_break && !stop_at(outcome, t, signs)) t = t_out;  // the output time is the breakpoint's
+            record(t);
+            stopped = stop_at(outcome, t, signs);
+            if (on_break && !stopped) pass_break(t);
         }
     } catch (const std::runtime_error& e) {
         result.error = e.what();

@@ -101,6 +101,9 @@ public:
     TrajectorySample sample_segment(size_t segment, double tau) const;
     /// Joint position at the end [rad].
     Vec2 end_q() const;
+    /// The times strictly inside (0, duration) where the motion is not smooth [s], increasing: segment
+    /// junctions and each segment's own breakpoints (Segment::breakpoints).
+    std::vector<double> breakpoints() const;
 
 private:
     RobotModel model_;

@@ -32,6 +32,9 @@ public:
     /// The reference at t (the plan, or the rest pose) [rad], [rad/s], [rad/s^2].
     TrajectorySample reference(double t) const;
     ControllerKind kind() const { return kind_; }
+    /// Where the commanded torque is not smooth in time [s]: the reference's breakpoints (none without
+    /// a reference, or for `none`).
+    std::vector<double> breakpoints() const;
     bool has_reference() const { return reference_ != nullptr; }
 
 private:

@@ -47,12 +47,24 @@ public:
 
     /// Sets the state y(t0). Call before the first advance.
     void reset(double t0, const double* y0);
+    /// Starts the method afresh from y(t0) (CVodeReInit: order 1, no history), keeping the settings and
+    /// the statistics so far: where the right-hand side is not smooth, no step may straddle the kink.
+    void restart(double t0, const double* y0);
+
+    /// The solver takes no step past t_stop (CVODE's stop time); advancing to it lands on it exactly. It
+    /// holds until reached (or the next restart).
+    void set_stop_time(double t_stop);
+
+    /// How far the solver's own steps have gone [s] (at or past the last output time).
+    double current_time() const;
+    /// The state at t within the solver's last step, by its interpolating polynomial (CVodeGetDky).
+    void state_at(double t, double* y) const;
 
     enum class Outcome { reached, root };
-    /// Integrates to `t_out` (CV_NORMAL: the solver steps past it and interpolates). Returns root with
-    /// `t` set to the root time and `root_signs` (one per root function: +1/-1 rising/falling, 0 none)
-    /// when a root function crossed zero first. y holds the state at `t`. Throws std::runtime_error
-    /// naming the CVODE call on failure.
+    /// Integrates to `t_out` (CV_NORMAL: the solver steps past it, up to a stop time, and interpolates).
+    /// Returns root with `t` set to the root time and `root_signs` (one per root function: +1/-1
+    /// rising/falling, 0 none) when a root function crossed zero first. y holds the state at `t`. Throws
+    /// std::runtime_error naming the CVODE call on failure.
     Outcome advance(double t_out, double& t, double* y, int* root_signs = nullptr);
 
     IntegratorStats stats() const;

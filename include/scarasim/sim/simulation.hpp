@@ -42,9 +42,14 @@ struct SimulationOptions {
     double atol = 1.0e-10;
     IntegrationMethod method = IntegrationMethod::bdf;
     bool stop_at_joint_limits = true;
+    /// Stop exactly and restart the method at each point where the controller's torque is not smooth
+    /// (Controller::breakpoints: segment junctions, profile phases, time-optimal grid intervals).
+    bool restart_at_breakpoints = true;
     /// A joint limit stops the run where a joint passes it by more than this [rad]. Default
-    /// max(1e-6 rad, 100 rtol): far below any encoder's resolution, and above the integration error of
-    /// a plan that runs exactly to a limit (so a feasible plan under an exact model is not stopped).
+    /// 1e4 rtol within [1e-5, 1e-3] rad (1e-4 rad at the default rtol 1e-8): above the global integration
+    /// error of a plan that runs exactly to a limit, so that a feasible plan under an exact model is not
+    /// stopped by it (measured: about 2000 rtol for a time-optimal plan under open-loop feedforward,
+    /// converging with rtol), and far below what a hard stop means mechanically.
     std::optional<double> joint_limit_tolerance;
 };
 
