@@ -295,16 +295,43 @@ TEST_F(OutputSafety, SpecialFilesAreWrittenThroughAndNeverReplaced) {
     Result r = scarasim("envelope --csv /dev/null");
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_TRUE(is_char_device("/dev/null"));
-    // A FIFO: its reader gets the CSV, and it stays a FIFO.
+    // A FIFO: its reader gets the CSV, and it stays a FIFO. (The reader opens it before scarasim does:
+    // a FIFO nobody reads is refused, not waited for.)
     const fs::path fifo = dir / "pipe";
     ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    const int read_end = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+    ASSERT_GE(read_end, 0);
+    ::fcntl(read_end, F_SETFL, ::fcntl(read_end, F_GETFL) & ~O_NONBLOCK);
     std::string received;
     std::thread reader([&] {
-        std::ifstream in(fifo, std::ios::binary);
-        received.assign(std::istreambuf_iterator<char>(in), {});
+        char buffer[4096];
+        bool writer_seen = false;
+        for (;;) {  // until the writer has come and gone
+            const ssize_t n = ::read(read_end, buffer, sizeof buffer);
+            if (n > 0) {
+                received.append(buffer, static_cast<size_t>(n));
+                writer_seen = true;
+            } else if (n == 0 && writer_seen) {
+                break;
+            } else if (n == 0) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(5));
+            } else if (errno != EINTR) {
+                break;
+            }
+        }
     });
     r = scarasim("envelope --csv " + quote(fifo.string()));
     reader.join();
+    ::close(read_end);
+    // Nobody reads it now: refused at once (exit 1), not a hang; a reader that leaves early is a write
+    // error, not a SIGPIPE.
+    const Result unread = scarasim("envelope --csv " + quote(fifo.string()));
+    EXPECT_EQ(unread.code, 1) << unread.out;
+    EXPECT_TRUE(contains(unread.out, "a FIFO (named pipe) that no program reads")) << unread.out;
+    const Result pipe_status = run_shell("bash -c " + quote(quote(kBinary) + " envelope --csv - 2>" + quote(path("closed.err")) +
+                                                           " | head -c 10 >/dev/null; exit ${PIPESTATUS[0]}"));
+    EXPECT_EQ(pipe_status.code, 1);
+    EXPECT_TRUE(contains(slurp(dir / "closed.err"), "cannot write '-': its reader has closed the pipe")) << slurp(dir / "closed.err");
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo)));
     EXPECT_EQ(received.substr(0, received.find('\n')), "elbow,edge,q1,q2,x,y");
@@ -444,6 +471,19 @@ TEST_F(OutputSafety, MissingOrFailingGnuplotSkipsThePlotsNotTheRun) {
         EXPECT_TRUE(contains(r.out, "scarasim: warning: plots skipped: " + plots.at("reason").get<std::string>()))
             << "the reason printed is the reason recorded: " << r.out;
     }
+    // A gnuplot that hangs is stopped after SCARASIM_GNUPLOT_TIMEOUT seconds (default 120).
+    {
+        const fs::path bin = fake / "hang";
+        fs::create_directories(bin);
+        write("bin/hang/gnuplot", "#!/bin/sh\nexec sleep 300\n");
+        fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+        const fs::path folder = dir / "hang";
+        const Result r = scarasim("run " + quote(config("two_lines.yaml")) + " -q -o " + quote(folder.string()),
+                                  "SCARASIM_GNUPLOT_TIMEOUT=1 PATH=" + quote(bin.string() + ":/usr/bin:/bin"));
+        EXPECT_EQ(r.code, 0) << r.out;
+        EXPECT_TRUE(contains(r.out, "plots skipped: gnuplot did not finish within 1 s")) << r.out;
+        EXPECT_EQ(listing(folder), (std::set<std::string>{"plan.csv", "sim.csv", "summary.json"}));
+    }
     // Off by request: said so in summary.json; --animate then warns that it does nothing.
     const Result r = scarasim("run " + quote(config("two_lines.yaml")) + " --no-plots --animate -q -o " + quote(path("off")));
     EXPECT_EQ(r.code, 0) << r.out;
@@ -460,6 +500,36 @@ TEST_F(OutputSafety, MissingOrFailingGnuplotSkipsThePlotsNotTheRun) {
     EXPECT_FALSE(contains(env.out, "internal error")) << env.out;
     EXPECT_FALSE(fs::exists(dir / "env.png"));
     expect_no_temporaries(dir);
+}
+
+// A run killed while gnuplot draws takes gnuplot with it: nothing writes into the folder afterwards.
+TEST_F(OutputSafety, AKilledRunLeavesNoGnuplotBehind) {
+    const fs::path bin = dir / "bin";
+    fs::create_directories(bin);
+    const fs::path pid_file = dir / "gnuplot.pid";
+    write("bin/gnuplot", "#!/bin/sh\necho $$ > " + quote(pid_file.string()) + "\nexec sleep 300\n");
+    fs::permissions(bin / "gnuplot", fs::perms::owner_all);
+    const std::string path_value = bin.string() + ":/usr/bin:/bin";
+    ::setenv("SCARASIM_TEST_PATH_SAVED", std::getenv("PATH"), 1);
+    ::setenv("PATH", path_value.c_str(), 1);
+    const pid_t run = start({"run", config("two_lines.yaml"), "-q", "-o", path("out")});
+    ::setenv("PATH", std::getenv("SCARASIM_TEST_PATH_SAVED"), 1);
+    pid_t gnuplot = 0;
+    for (int i = 0; i < 600 && gnuplot == 0; ++i) {  // up to 60 s on a loaded machine
+        std::ifstream in(pid_file);
+        if (!(in >> gnuplot)) gnuplot = 0;
+        if (gnuplot == 0) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    ASSERT_GT(gnuplot, 0) << "the fake gnuplot never started";
+    ::kill(run, SIGKILL);
+    wait_for(run);
+    bool gone = false;
+    for (int i = 0; i < 100 && !gone; ++i) {  // it dies with its parent, at once; allow 10 s
+        gone = ::kill(gnuplot, 0) != 0;
+        if (!gone) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    EXPECT_TRUE(gone) << "gnuplot (pid " << gnuplot << ") outlived the run";
+    if (!gone) ::kill(gnuplot, SIGKILL);
 }
 
 // batch.csv: one row a task; the figures of a task that failed or was invalid, or that has none

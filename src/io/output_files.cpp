@@ -70,6 +70,7 @@ std::string describe_write_error(int errnum) {
         case EROFS: return "read-only file system";
         case EACCES:
         case EPERM: return "permission denied";
+        case EPIPE: return "its reader has closed the pipe";
         default: return std::strerror(errnum);
     }
 }
@@ -176,9 +177,14 @@ AtomicFile::AtomicFile(std::string path) : target_(OutputTarget::of(path)), buff
             fd_ = STDOUT_FILENO;
             break;
         case OutputTarget::Kind::through:
-            // A device or FIFO: written as it is (a FIFO waits here for its reader), never replaced.
-            fd_ = ::open(target_.resolved.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+            // A device or FIFO: written as it is, never replaced. A FIFO without a reader is refused
+            // rather than waited for (opening it blocks until one comes); with one, writes block as usual.
+            fd_ = ::open(target_.resolved.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY | O_NONBLOCK);
+            if (fd_ < 0 && errno == ENXIO)
+                throw OutputError("cannot write " + quote_path(target_.path) +
+                                  ": it is a FIFO (named pipe) that no program reads; start the reader first");
             if (fd_ < 0) open_failed(target_.path, target_.resolved, errno);
+            if (const int flags = ::fcntl(fd_, F_GETFL); flags >= 0) ::fcntl(fd_, F_SETFL, flags & ~O_NONBLOCK);
             break;
         case OutputTarget::Kind::replace: {
             const std::string folder = parent_of(target_.resolved), name = base_of(target_.resolved);

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cctype>
 #include <cmath>
 #include <cerrno>
@@ -168,11 +169,28 @@ std::string sh_quote(const std::string& s) {  // a POSIX shell word
 // (-1 when it never reported one). The shell appends gnuplot's status to the log and exits 0 itself, so
 // that gnuplot-iostream's pclose succeeds (it would print "pclose returned error"), and it reads the
 // pipe to its end after gnuplot stops, so that writing to it never meets a closed pipe.
+//
+// gnuplot gets gnuplot_seconds() (`timeout`; a gnuplot that hangs is killed, status 124) and dies with
+// scarasim (`setpriv --pdeathsig`, on the shell and on gnuplot itself: a run killed while plotting leaves
+// no gnuplot behind to write into the folder after the next run has cleared it). Both are util-linux and
+// coreutils commands; without them gnuplot runs as it is.
 constexpr const char* kStatusMark = "scarasim: gnuplot exit status ";
+int gnuplot_seconds() {  // 120 s, or SCARASIM_GNUPLOT_TIMEOUT (whole seconds, 1 to 86400)
+    const char* env = std::getenv("SCARASIM_GNUPLOT_TIMEOUT");
+    int s = 0;
+    if (env && std::from_chars(env, env + std::strlen(env), s).ec == std::errc() && s >= 1 && s <= 86400) return s;
+    return 120;
+}
+
 int run_gnuplot(const std::string& program, const std::string& script, const std::string& log) {
+    const bool guard = !find_program("setpriv").empty() && !find_program("timeout").empty();
+    const std::string dies_with_parent = guard ? "setpriv --pdeathsig KILL -- " : "";
+    const std::string gnuplot =
+        guard ? "timeout -k 5 " + std::to_string(gnuplot_seconds()) + " " + dies_with_parent + sh_quote(program) : sh_quote(program);
+    const std::string shell = dies_with_parent + gnuplot + " >" + sh_quote(log) + " 2>&1; echo \"" + kStatusMark + "$?\" >>" +
+                              sh_quote(log) + "; cat >/dev/null";
     {
-        Gnuplot gp(sh_quote(program) + " >" + sh_quote(log) + " 2>&1; echo \"" + kStatusMark + "$?\" >>" + sh_quote(log) +
-                   "; cat >/dev/null");
+        Gnuplot gp(guard ? "exec " + dies_with_parent + "sh -c " + sh_quote(shell) : shell);
         gp << "load " << gp_quote(script) << "\n";
         gp.flush();
     }  // waits for the shell
@@ -484,6 +502,7 @@ struct Renderer {
         }
         if (status != 0) {
             const std::string how = status < 0     ? "did not report how it ended"
+                                    : status == 124 ? "did not finish within " + std::to_string(gnuplot_seconds()) + " s"
                                     : status > 128 ? "was killed by signal " + std::to_string(status - 128)
                                                    : "exited with status " + std::to_string(status);
             throw GnuplotError("gnuplot " + how + (problems.empty() ? "" : ": " + problems));
