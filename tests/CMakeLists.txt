@@ -31,7 +31,7 @@ target_compile_definitions(scarasim_tests PRIVATE
 add_dependencies(scarasim_tests scarasim)
 # NO_PRETTY_VALUES: ctest names are GoogleTest's own (".../adams", ".../line_grid1000", from each suite's
 # name generator), without the printed parameter appended ("... # GetParam() = ...").
-gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES)
+gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPERTIES TIMEOUT 300)
 
 # The installed package: find_package(scarasim) from a consumer project, against an install prefix.
 add_test(NAME InstalledPackage.AConsumerProjectFindsAndUsesIt

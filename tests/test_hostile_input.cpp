@@ -452,7 +452,7 @@ TEST_F(HostileInput, SummaryJsonIsValidUtf8ForALatin1FileName) {
     EXPECT_EQ(parsed.at("file"), "caf\xEF\xBF\xBD.yaml");
     const std::string error = parsed.at("error");
     EXPECT_EQ(error.rfind("caf\xEF\xBF\xBD.yaml:1: start.xy: point (0.9, 0) is outside the workspace", 0), 0u) << error;
-    EXPECT_EQ(parsed.at("task"), "caf\xEF\xBF\xBD");  // the default name: the file's stem
+    EXPECT_EQ(parsed.at("task"), "caf_");  // the default name: the file's stem, other characters as _
 }
 
 // ---------------------------------------------------------------- the shared reader
@@ -475,6 +475,69 @@ TEST_F(HostileInput, ReadInputFileRefusesWhatIsNotAFile) {
                                  std::string("\xf4\x90\x80\x80"), std::string("\x80"), std::string("\xc1\xbf")})
         EXPECT_EQ(invalid_utf8_offset(s), s[0] == 'a' ? 1u : 0u) << testing::PrintToString(s);
     EXPECT_EQ(invalid_utf8_offset("ok \xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace scarasim
+
+namespace scarasim {
+namespace {
+
+using test::quote;
+
+class HostileTasks : public test::TempFolderTest {
+protected:
+    test::Result check(const std::string& name, const std::string& text) {
+        write(name, text);
+        return test::run_shell("cd " + quote(dir.string()) + " && " + quote(test::kBinary) + " check " + quote(name) +
+                               " 2>&1 </dev/null");
+    }
+};
+
+// Names name folders; a second YAML document, terminal escape sequences in a message, a huge grid and
+// a loop too stiff to integrate each end cleanly.
+TEST_F(HostileTasks, EachEndsInALocatedErrorOrAClearFailure) {
+    struct Case {
+        const char* file;
+        std::string text;
+        int code;
+        const char* expected;
+    };
+    const Case cases[] = {
+        {"n1.yaml", "name: \"a b\"\n", 2, "n1.yaml:1: name: 'a b' cannot name a folder"},
+        {"n2.yaml", "name: " + std::string(300, 'n') + "\n", 2, "cannot name a folder; use letters, digits, '-', '_' and '.' (at most 100)"},
+        {"n3.yaml", "name: ..\n", 2, "n3.yaml:1: name: '..' cannot name a folder"},
+        {"two.yaml", "name: a\nsimulate: {duration: 1}\n---\nname: b\n", 2,
+         "two.yaml:3: a second YAML document starts here (---); a task file holds one task"},
+        {"esc.yaml", "name: \"\\e]0;pwned\\a\"\n", 2, "esc.yaml:1: name: '\\x1B]0;pwned\\x07' cannot name a folder"},
+        {"grid.yaml", "robot: {max_torque: [60, 25]}\nmotion: [{type: joint, to: {q: [10, 80]}, profile: time_optimal, grid: 1000000}]\n",
+         2, "grid.yaml:2: motion[0].grid: '1000000' is not a whole number of intervals in [10, 100000]"},
+        {"empty_points.yaml", "motion: [{type: polyline, points: [], speed: 1, accel: 1}]\n", 2,
+         "motion[0].points: expected a list of points [m], got an empty list"},
+        {"tiny.yaml", "start: {q: [0, 90]}\nmotion: [{type: joint, to: {q: [84, 90]}, duration: 1e-100}]\n", 2,
+         "tiny.yaml:2: motion[0].duration: 1e-100 s is shorter than 1e-06 s"},
+    };
+    for (const Case& c : cases) {
+        const test::Result r = check(c.file, c.text);
+        EXPECT_EQ(r.code, c.code) << c.file << ": " << r.out;
+        EXPECT_NE(r.out.find(c.expected), std::string::npos) << c.file << ": " << r.out;
+        EXPECT_EQ(r.out.find('\x1b'), std::string::npos) << c.file << ": a raw escape byte on the terminal";
+        EXPECT_EQ(r.out.find("internal error"), std::string::npos) << c.file << ": " << r.out;
+    }
+    // The default name of a task without one: the file's stem, each other character an '_'.
+    write("my task.yaml", "start: {q: [0, 90]}\nsimulate: {controller: none, duration: 0.01, rate: 100}\n");
+    const test::Result r = test::run_shell("cd " + quote(dir.string()) + " && " + quote(test::kBinary) +
+                                           " run 'my task.yaml' --no-plots -q 2>&1");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_TRUE(fs::exists(dir / "out" / "my_task" / "sim.csv"));
+    // A loop too stiff to follow stops at a budget of steps, within a couple of seconds, not hours.
+    write("stiff.yaml", "start: {q: [0, 90]}\nmotion: [{type: joint, to: {q: [10, 80]}, duration: 1}]\n"
+                        "simulate: {controller: pd, gains: {kp: [1e12, 1e12], kd: [0, 0]}}\n");
+    const test::Result stiff = test::run_shell("cd " + quote(dir.string()) + " && " + quote(test::kBinary) +
+                                               " run stiff.yaml --no-plots -q -o stiff 2>&1");
+    EXPECT_EQ(stiff.code, 1) << stiff.out;
+    EXPECT_NE(stiff.out.find("integration steps for 1 s of motion: is the closed loop too stiff"), std::string::npos)
+        << stiff.out;
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 // in shortest round-trip form; AtomicFile's guarantees (nothing before commit, nothing left behind,
 // atomic replacement, symbolic links kept, FIFOs and devices written through, disk full).
 #include <gtest/gtest.h>
+#include <chrono>
+#include <atomic>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -592,21 +594,36 @@ TEST_F(AtomicFileTest, AFifoIsWrittenThrough) {
     ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
     std::string payload;
     for (int k = 0; k < 40000; ++k) payload += std::to_string(k) + ",";  // ~230 KB: more than a pipe holds
+    // The reader is there first (a FIFO nobody reads is refused, not waited for).
+    const int read_end = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+    ASSERT_GE(read_end, 0);
+    ::fcntl(read_end, F_SETFL, ::fcntl(read_end, F_GETFL) & ~O_NONBLOCK);
     std::string received;
+    std::atomic<bool> written{false};
     std::thread reader([&] {
-        std::ifstream in(fifo, std::ios::binary);
-        received.assign(std::istreambuf_iterator<char>(in), {});
+        char buffer[4096];
+        for (;;) {  // to the end of what the writer wrote
+            const ssize_t n = ::read(read_end, buffer, sizeof buffer);
+            if (n > 0) received.append(buffer, static_cast<size_t>(n));
+            else if (n == 0 && written) break;
+            else if (n == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+            else if (errno != EINTR) break;
+        }
     });
     try {
-        AtomicFile f(fifo.string());  // waits here for the reader
+        AtomicFile f(fifo.string());
         f.stream() << payload.substr(0, 1000);
         f.write(payload.data() + 1000, payload.size() - 1000);
         f.commit();
+        written = true;
     } catch (...) {
+        written = true;
         reader.join();
+        ::close(read_end);
         throw;
     }
     reader.join();
+    ::close(read_end);
     EXPECT_EQ(received.size(), payload.size());
     EXPECT_TRUE(received == payload);
     EXPECT_TRUE(fs::is_fifo(fs::symlink_status(fifo))) << "still a FIFO";

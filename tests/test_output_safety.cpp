@@ -502,6 +502,22 @@ TEST_F(OutputSafety, MissingOrFailingGnuplotSkipsThePlotsNotTheRun) {
     expect_no_temporaries(dir);
 }
 
+// A plot that cannot be put where it goes (a folder named arm.png) skips the plots; the CSVs stand.
+TEST_F(OutputSafety, APlotThatCannotBeWrittenSkipsThePlotsNotTheRun) {
+    if (!gnuplot_available()) GTEST_SKIP() << "gnuplot is not installed";
+    fs::create_directories(dir / "out" / "arm.png");
+    const Result r = scarasim("run " + quote(config("two_lines.yaml")) + " -q -o " + quote(path("out")));
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_TRUE(contains(r.out, "scarasim: warning: plots skipped:")) << r.out;
+    EXPECT_TRUE(fs::exists(dir / "out" / "plan.csv"));
+    EXPECT_TRUE(fs::exists(dir / "out" / "sim.csv"));
+    Json summary;
+    ASSERT_TRUE(parse_json_file(dir / "out" / "summary.json", summary));
+    EXPECT_EQ(summary.at("exit_code"), 0);
+    EXPECT_EQ(summary.at("plots").at("status"), "skipped");
+    EXPECT_TRUE(fs::is_directory(dir / "out" / "arm.png")) << "the user's folder stays";
+}
+
 // A run killed while gnuplot draws takes gnuplot with it: nothing writes into the folder afterwards.
 TEST_F(OutputSafety, AKilledRunLeavesNoGnuplotBehind) {
     const fs::path bin = dir / "bin";

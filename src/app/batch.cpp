@@ -50,12 +50,13 @@ std::string cell(const std::optional<double>& v) { return v ? format_number(*v) 
 
 const char* status_of(int exit_code) { return exit_code == 0 ? "ok" : exit_code == 2 ? "invalid" : "failed"; }
 
-// A text cell (RFC 4180): quoted where it holds a comma, a quote or a line break (LF or CR), each line
-// break written as a space so that a row stays one line.
+// A text cell (RFC 4180): control characters as \xNN (a CR among them), quoted where it holds a comma,
+// a quote or a line feed, each line feed written as a space so that a row stays one line.
 std::string csv_text(const std::string& s) {
-    if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+    const std::string p = printable(s);  // no terminal escape sequences in a text file either
+    if (p.find_first_of(",\"\n") == std::string::npos) return p;
     std::string out = "\"";
-    for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' || c == '\r' ? ' ' : c);
+    for (char c : p) out += c == '"' ? std::string("\"\"") : std::string(1, c == '\n' ? ' ' : c);
     return out + "\"";
 }
 
@@ -149,10 +150,10 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
                      << cell(o.peak_tau2) << ',' << cell(o.max_e_xy) << ',' << csv_text(o.error) << '\n';
         std::istringstream warnings(o.warnings);  // "scarasim: warning: ..." of the task, named by its file
         for (std::string line; std::getline(warnings, line);)
-            err << "scarasim batch: " << o.file << ": " << (line.rfind("scarasim: ", 0) == 0 ? line.substr(10) : line) << "\n";
+            err << "scarasim batch: " << printable(o.file) << ": " << printable(line.rfind("scarasim: ", 0) == 0 ? line.substr(10) : line) << "\n";
         if (o.exit_code != 0) {
             ++failed;
-            err << "scarasim batch: " << o.file << ": " << o.error << "\n";
+            err << "scarasim batch: " << printable(o.file) << ": " << printable(o.error) << "\n";
         }
         worst = std::max(worst, o.exit_code);
     }

@@ -86,7 +86,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
     OutputFolder& folder = *held;
     folder.clear(run_output_names(), run_helper_names());
     auto warn = [&](const std::string& message) {
-        if (options.warnings) *options.warnings << "scarasim: warning: " << message << "\n" << std::flush;
+        if (options.warnings) *options.warnings << "scarasim: warning: " << printable(message) << "\n" << std::flush;
     };
     const bool plots_on = options.plots && task.output.plots;
     if (options.animate && !plots_on)
@@ -150,13 +150,15 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
         try {
             plot.animate = options.animate;
             result.plots = {"ok", "", render_run_plots(plot, result.output_dir)};
-        } catch (const GnuplotError& e) {
+        } catch (const GnuplotError& e) {  // no gnuplot, or one that fails: the CSVs stand
             result.plots = {"skipped", e.what(), {}};
             warn("plots skipped: " + result.plots.reason);
-        } catch (...) {  // the plots cannot be written (disk full): the run cannot be done
-            const ErrorOutcome o = outcome_of(std::current_exception());
-            result.plots = {"skipped", o.message, {}};
-            if (result.exit_code == 0) fail(o.exit_code, o.message);
+        } catch (const OutputError& e) {  // the disk is full: the run cannot be done
+            result.plots = {"skipped", e.what(), {}};
+            if (result.exit_code == 0) fail(1, e.what());
+        } catch (...) {  // a folder where a PNG goes, say: the CSVs stand
+            result.plots = {"skipped", outcome_of(std::current_exception()).message, {}};
+            warn("plots skipped: " + result.plots.reason);
         }
     }
     try {
@@ -182,7 +184,7 @@ RunResult run_file(const std::string& file, const RunOptions& options, std::ostr
         const ErrorOutcome o = outcome_of(std::current_exception());
         result.exit_code = o.exit_code;
         result.error = o.message;
-        result.plots = {"skipped", "the task file could not be read", {}};
+        result.plots = {"skipped", result.exit_code == 2 ? "the task is invalid" : "the task file could not be read", {}};
         if (!options.output_dir.empty()) {
             // The folder is known only from -o. Its old outputs would look like this task's: they go, and
             // a summary says why. The task's error is the one reported; a folder that cannot be used

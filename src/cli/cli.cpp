@@ -148,14 +148,14 @@ int command_envelope(const RobotChoice& robot, const std::string& png, const std
 
 int command_run(const std::string& file, const RunOptions& options, std::ostream& out, std::ostream& err) {
     const RunResult r = run_file(file, options, out, err);
-    if (r.exit_code != 0) err << "scarasim: " << (r.exit_code == 2 ? "error: " : "failed: ") << r.error << "\n";
+    if (r.exit_code != 0) err << "scarasim: " << (r.exit_code == 2 ? "error: " : "failed: ") << printable(r.error) << "\n";
     return r.exit_code;
 }
 
 int command_check(const std::string& file, std::ostream& out, std::ostream& err) {
     const Task task = load_task(file);
     const RunResult r = check_task(task, out);
-    if (r.exit_code != 0) err << "scarasim: failed: " << r.error << "\n";
+    if (r.exit_code != 0) err << "scarasim: failed: " << printable(r.error) << "\n";
     else out << "ok: " << file << " is valid and its plan feasible\n";
     return r.exit_code;
 }
@@ -406,6 +406,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     // Arguments: the command first (an unknown one gets a "did you mean"), numbers parsed strictly by
     // the commands themselves, option values checked, leftovers refused; every error "scarasim: error: ".
     std::vector<std::string> args(argv + 1, argv + argc);
+    if (!args.empty() && args[0] == "help") {  // `scarasim help [COMMAND]` is `scarasim [COMMAND] --help`
+        args.erase(args.begin());
+        args.resize(std::min<size_t>(args.size(), 1));
+        args.push_back("--help");
+    }
     try {
         if (!args.empty() && args[0].size() > 0 && args[0][0] != '-' &&
             std::find(kCommands.begin(), kCommands.end(), args[0]) == kCommands.end())
@@ -456,14 +461,14 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         }
         require_value(*ik, "--elbow", ik_elbow);
     } catch (const InputError& e) {
-        err << "scarasim: error: " << e.what() << "\n";
+        err << "scarasim: error: " << printable(e.what()) << "\n";
         return 2;
     }
     try {
         return action();
     } catch (...) {
         const ErrorOutcome o = outcome_of(std::current_exception());
-        err << "scarasim: " << (o.exit_code == 2 ? "error: " : "failed: ") << o.message << "\n";
+        err << "scarasim: " << (o.exit_code == 2 ? "error: " : "failed: ") << printable(o.message) << "\n";
         return o.exit_code;
     }
 }

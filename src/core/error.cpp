@@ -55,6 +55,21 @@ std::string format_number(double value) {
     return std::string(buffer, result.ptr);
 }
 
+std::string printable(const std::string& text) {
+    std::string out;
+    out.reserve(text.size());
+    for (unsigned char c : text) {
+        if ((c < 0x20 && c != '\t' && c != '\n') || c == 0x7f) {
+            char escaped[8];
+            std::snprintf(escaped, sizeof escaped, "\\x%02X", c);
+            out += escaped;
+        } else {
+            out += static_cast<char>(c);
+        }
+    }
+    return out;
+}
+
 std::string format_significant(double value, int digits) {
     if (!std::isfinite(value)) return format_number(value);
     char buffer[40];

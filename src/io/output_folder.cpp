@@ -133,7 +133,7 @@ OutputFolder::OutputFolder(std::string path, Wait wait, std::ostream* notices) :
                 if (wait == Wait::no)
                     throw OutputError("the output folder " + in_quotes(path_) + " is in use by another scarasim process" + holder);
                 if (notices)
-                    *notices << "scarasim: waiting for " << in_quotes(path_) << ": another scarasim process" << holder
+                    *notices << "scarasim: waiting for " << printable(in_quotes(path_)) << ": another scarasim process" << holder
                              << " is writing there\n"
                              << std::flush;
                 if (try_lock(locked_fd, true) != Locked::yes) throw cannot_lock(errno);

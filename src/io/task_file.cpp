@@ -49,7 +49,27 @@ const char* kind_name(Kind k) { return k == Kind::map ? "a map" : k == Kind::lis
 
 std::string shown(const ConfigNode& n) {
     if (n.kind == Kind::scalar) return n.value.empty() ? "an empty value" : "'" + n.value + "'";
+    if (n.kind == Kind::list && n.items.empty()) return "an empty list";
+    if (n.kind == Kind::map && n.entries.empty()) return "an empty map";
     return kind_name(n.kind);
+}
+
+// A task's name names its output folder (out/<name>): letters, digits, '-', '_' and '.', not "." or "..",
+// at most kLongestName characters.
+constexpr size_t kLongestName = 100;
+bool folder_name(const std::string& name) {
+    return !name.empty() && name.size() <= kLongestName && name != "." && name != ".." &&
+           std::all_of(name.begin(), name.end(), [](char c) {
+               return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '-' || c == '_' || c == '.';
+           });
+}
+
+// The name a task without `name` gets from its file: the file's stem, each other character an '_'.
+std::string name_from_file(const std::string& stem) {
+    std::string name = stem.substr(0, kLongestName);
+    for (char& c : name)
+        if (!folder_name(std::string(1, c))) c = '_';
+    return name == "." || name == ".." || name.empty() ? "task" : name;
 }
 
 // Reads one tree into a Task, recording the line of every key it visits.
@@ -308,8 +328,8 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
     if (auto* v = n.find("profile")) m.profile = choice(*v, key + ".profile", kProfileNames);
     if (auto* v = n.find("grid")) {
         const double g = number(*v, key + ".grid", "intervals");
-        if (g != std::floor(g) || g < 10 || g > 1000000)
-            fail(*v, key + ".grid", format_number(g) + " is not a whole number of intervals in [10, 1000000]");
+        if (g != std::floor(g) || g < 10 || g > 100000)
+            fail(*v, key + ".grid", "'" + v->value + "' is not a whole number of intervals in [10, 100000]");
         m.grid = static_cast<int>(g);
     }
     return m;
@@ -378,13 +398,15 @@ TaskFormat task_format_of(const std::string& path) {
 Task task_from_tree(const ConfigNode& root, const std::string& file) {
     Task task;
     task.file = file;
-    task.name = stem_of(file);
+    task.name = name_from_file(stem_of(file));
     Reader r(file, task);
     r.keys(root, "", {"name", "robot", "start", "motion", "simulate", "output"});
     if (auto* v = root.find("name")) {
         task.name = r.text(*v, "name");
-        if (task.name.find_first_of("/\\") != std::string::npos || task.name == "." || task.name == "..")
-            r.fail(*v, "name", "'" + task.name + "' cannot name a folder; use letters, digits, - and _");
+        if (!folder_name(task.name))
+            r.fail(*v, "name", "'" + task.name.substr(0, 60) + (task.name.size() > 60 ? "..." : "") +
+                                   "' cannot name a folder; use letters, digits, '-', '_' and '.' (at most " +
+                                   std::to_string(kLongestName) + ")");
     }
     task.robot = *find_preset(default_preset_name());
     if (auto* v = root.find("robot")) task.robot = r.robot(*v, "robot", task.robot, true);

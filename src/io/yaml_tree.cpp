@@ -269,6 +269,21 @@ private:
     size_t values_ = 0, text_ = 0;
 };
 
+// Sees whether another document follows the first ("---"): a task file holds one.
+class DocumentProbe : public YAML::EventHandler {
+public:
+    int line = 0;  ///< where the next document starts, 0 if none
+    void OnDocumentStart(const YAML::Mark& mark) override { line = mark.line + 1; }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+};
+
 }  // namespace
 
 ConfigNode parse_yaml(const std::string& raw, const std::string& file) {
@@ -279,6 +294,10 @@ ConfigNode parse_yaml(const std::string& raw, const std::string& file) {
         std::istringstream in(text);
         YAML::Parser parser(in);
         parser.HandleNextDocument(builder);
+        DocumentProbe next;
+        if (parser.HandleNextDocument(next))
+            throw InputError("", "a second YAML document starts here (---); a task file holds one task", file,
+                             next.line > 0 ? next.line : 0);
     } catch (const YAML::DeepRecursion& e) {
         throw InputError("", kLimitDepth, file, e.mark.line >= 0 ? e.mark.line + 1 : 0);
     } catch (const YAML::Exception& e) {

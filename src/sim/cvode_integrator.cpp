@@ -137,6 +137,12 @@ CvodeIntegrator::Outcome CvodeIntegrator::advance(double t_out, double& t, doubl
     return Outcome::reached;
 }
 
+long CvodeIntegrator::steps() const {
+    long n = 0;
+    if (impl_->cvode) check_flag(CVodeGetNumSteps(impl_->cvode.get(), &n), "CVodeGetNumSteps");
+    return n + impl_->before_restarts.steps;
+}
+
 IntegratorStats CvodeIntegrator::stats() const {
     IntegratorStats s;
     void* mem = impl_->cvode.get();

@@ -5,10 +5,15 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "scarasim/core/error.hpp"
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/model/kinematics.hpp"
 
 namespace scarasim {
+
+namespace {
+constexpr double kStepsPerSecond = 1.0e5;  // of simulated time, at most (and at least 1e6 in all)
+}  // namespace
 
 ArmOde::ArmOde(const RobotModel& plant, const Controller& controller, bool joint_limit_roots, double band)
     : plant_(plant), controller_(controller), limits_(joint_limit_roots), band_(band) {}
@@ -121,6 +126,14 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
             integrator.set_stop_time(next_stop());
         };
         const double gap = 1e-9;  // relative: a breakpoint this close to an output time is at it
+        // A loop too stiff or too fast to follow (gains of 1e12) would take hours: a budget of steps.
+        const long budget = static_cast<long>(std::max(1.0e6, kStepsPerSecond * options.duration));
+        auto within_budget = [&] {
+            if (integrator.steps() > budget)
+                throw std::runtime_error("more than " + std::to_string(budget) + " integration steps for " +
+                                         format_significant(options.duration) +
+                                         " s of motion: is the closed loop too stiff or too fast to follow (simulate.gains)?");
+        };
         bool stopped = false;
         for (long k = 1; k <= n + (extra_end ? 1 : 0) && !stopped; ++k) {
             const double t_out = k <= n ? static_cast<double>(k) / options.rate : options.duration;
@@ -151,6 +164,7 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
             record(t);
             stopped = stop_at(outcome, t, signs);
             if (on_break && !stopped) pass_break(t);
+            within_budget();
         }
     } catch (const std::runtime_error& e) {
         result.error = e.what();

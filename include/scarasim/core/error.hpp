@@ -65,6 +65,10 @@ ErrorOutcome outcome_of(const std::exception_ptr& error);
 /// "file:line: key: message", leaving out the parts that are unknown ("" or line 0).
 std::string located_message(const std::string& file, int line, const std::string& key, const std::string& message);
 
+/// `text` safe to print on a terminal or into a text file: control characters (a terminal's escape
+/// sequences among them) as \xNN; tab and line feed kept.
+std::string printable(const std::string& text);
+
 /// Formats a double for messages: shortest form that reads back to the same value (for what the user
 /// wrote).
 std::string format_number(double value);

@@ -68,6 +68,8 @@ public:
     Outcome advance(double t_out, double& t, double* y, int* root_signs = nullptr);
 
     IntegratorStats stats() const;
+    /// Internal steps so far (stats().steps, cheaper).
+    long steps() const;
     void set_max_steps(long steps);
 
 private:
