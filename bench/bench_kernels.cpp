@@ -118,7 +118,7 @@ void BM_SimulateFreeSwing10s(benchmark::State& s) {
     const Vec2 start = resolve_start(model, task.start);
     long steps = 0;
     for (auto _ : s) {
-        const SimulationResult result = simulate(model, none, start, task.start_qd, options);
+        const SimulationRecord result = simulate(model, none, start, task.start_qd, options);
         steps = result.stats.steps;
         benchmark::DoNotOptimize(result.rows.back().q[0]);
     }

@@ -274,7 +274,7 @@ TEST_F(OutputSafety, InputErrorsWithAFolderLeaveAFailedSummaryAndNoCsv) {
     }
     // Invalid only once it is planned (too many rows): no CSV either.
     const fs::path late = write("late.yaml", "name: late\nstart: {q: [0, 90]}\nmotion: [{type: dwell, duration: 100}]\n"
-                                             "simulate: {rate: 100000}\n");
+                                             "simulate: {rate: 100000, max_rows: 1000000}\n");
     EXPECT_EQ(scarasim("run " + quote(late.string()) + " -q -o " + quote(folder.string())).code, 2);
     EXPECT_EQ(listing(folder), (std::set<std::string>{"summary.json", "notes.txt"}));
     Json summary;
@@ -554,7 +554,7 @@ TEST_F(OutputSafety, BatchCsvLeavesCellsEmptyWhereThereIsNoFigure) {
     const fs::path broken = write("broken.yaml", "robot: {payload: -1}\n");
     // Valid to read, invalid once planned: too many rows.
     const fs::path late = write("late.yaml", "name: late\nstart: {q: [0, 90]}\nmotion: [{type: dwell, duration: 100}]\n"
-                                             "simulate: {rate: 100000}\n");
+                                             "simulate: {rate: 100000, max_rows: 1000000}\n");
     fs::create_directories(dir / "batch" / "two_lines");
     write("batch/two_lines/error.png", "stale");
     write("batch/batch.csv", "stale");

@@ -216,9 +216,11 @@ TEST(PlanCheck, ThetaOneRunsOnContinuouslyAroundTheBase) {
     const Planned p = plan("robot: {joint_limits: [[-400, 400], [-150, 150]]}\nstart: {xy: [-0.40, 0.05], elbow: righty}\n"
                            "motion:\n  - {type: circle, center: [0, 0], speed: 0.3, accel: 1, direction: cw}\n");
     ASSERT_TRUE(p.plan.report.feasible());
-    for (size_t k = 1; k < p.plan.rows.size(); ++k)
-        ASSERT_LT(std::abs(p.plan.rows[k].sample.q[0] - p.plan.rows[k - 1].sample.q[0]), 0.05) << "row " << k;
-    const Vec2 start = p.plan.rows.front().sample.q, end = p.plan.rows.back().sample.q;
+    const std::vector<PlanRow> rows = sample_plan(*p.plan.trajectory, p.model, 1000.0);
+    ASSERT_GT(rows.size(), 100u);
+    for (size_t k = 1; k < rows.size(); ++k)
+        ASSERT_LT(std::abs(rows[k].sample.q[0] - rows[k - 1].sample.q[0]), 0.05) << "row " << k;
+    const Vec2 start = rows.front().sample.q, end = rows.back().sample.q;
     EXPECT_NEAR(end[0] - start[0], -2.0 * kPi, 1e-9);  // one turn, clockwise
 }
 

@@ -25,7 +25,8 @@ Planned plan(const std::string& text) {
     Task task = yaml_task(text);
     RobotModel model(task.robot);
     TaskPlan p = plan_task(task, model);
-    return {task, model, *p.trajectory, p.rows, p.report};
+    std::vector<PlanRow> rows = sample_plan(*p.trajectory, model, task.simulate.integration.rate);
+    return {task, model, *p.trajectory, rows, p.report};
 }
 
 // The task's plan_motion, with its errors placed in the file.

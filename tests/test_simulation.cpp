@@ -52,7 +52,7 @@ TEST_P(FreeSwing, SourceExampleMatchesRk4Reference) {
     const Controller none(ControllerKind::none, model, Vec2::Zero(), Vec2::Zero(), nullptr, q0);
     SimulationOptions o = free_swing_options(2.0);
     o.method = GetParam();
-    const SimulationResult r = simulate(model, none, q0, Vec2::Zero(), o);
+    const SimulationRecord r = simulate(model, none, q0, Vec2::Zero(), o);
     ASSERT_TRUE(r.ok()) << r.error;
     ASSERT_EQ(r.rows.size(), 201u);
     EXPECT_DOUBLE_EQ(r.rows.back().t, 2.0);
@@ -78,7 +78,7 @@ TEST(Simulation, FreeSwingConservesEnergy) {
     const Controller none(ControllerKind::none, model, Vec2::Zero(), Vec2::Zero(), nullptr, q0);
     SimulationOptions o = free_swing_options(10.0);
     o.method = CvodeIntegrator::Method::adams;
-    const SimulationResult r = simulate(model, none, q0, Vec2::Zero(), o);
+    const SimulationRecord r = simulate(model, none, q0, Vec2::Zero(), o);
     ASSERT_TRUE(r.ok()) << r.error;
     ASSERT_TRUE(r.energy_drift.has_value());
     EXPECT_LT(*r.energy_drift, 1e-8);
@@ -97,7 +97,7 @@ TEST(Simulation, JointLimitStopsTheRunAtTheCrossing) {
     const Controller none(ControllerKind::none, model, Vec2::Zero(), Vec2::Zero(), nullptr, q0);
     SimulationOptions o = free_swing_options(2.0);
     o.stop_at_joint_limits = true;
-    const SimulationResult r = simulate(model, none, q0, Vec2::Zero(), o);
+    const SimulationRecord r = simulate(model, none, q0, Vec2::Zero(), o);
     ASSERT_TRUE(r.limit_event.has_value());
     EXPECT_EQ(r.limit_event->joint, 0);
     // The event is where joint 1 passes its limit by the tolerance.
@@ -148,7 +148,7 @@ double track_line(double payload_unknown_to_controller) {
     o.duration = plan.duration();
     o.rtol = 1e-10;
     o.atol = 1e-12;
-    const SimulationResult r = simulate(plant, ct, plan.start_q(), Vec2::Zero(), o);
+    const SimulationRecord r = simulate(plant, ct, plan.start_q(), Vec2::Zero(), o);
     EXPECT_TRUE(r.ok()) << r.error;
     return r.max_e_xy;
 }
@@ -172,7 +172,7 @@ TEST(Simulation, TorqueSaturationIsApplied) {
     const Controller ct(ControllerKind::computed_torque, model, Vec2(400, 400), Vec2(40, 40), &plan, plan.start_q());
     SimulationOptions o;
     o.duration = plan.duration();
-    const SimulationResult r = simulate(model, ct, plan.start_q(), Vec2::Zero(), o);
+    const SimulationRecord r = simulate(model, ct, plan.start_q(), Vec2::Zero(), o);
     EXPECT_TRUE(r.saturated);
     for (const SimRow& row : r.rows) {
         ASSERT_LE(std::abs(row.tau[0]), 1.0);

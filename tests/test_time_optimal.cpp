@@ -156,7 +156,7 @@ TEST(TimeOptimal, SimulationStaysWithinSaturation) {
         o.rate = 2000.0;
         o.rtol = 1e-10;
         o.atol = 1e-12;
-        const SimulationResult r = simulate(p.model, c, p.trajectory.start_q(), Vec2::Zero(), o);
+        const SimulationRecord r = simulate(p.model, c, p.trajectory.start_q(), Vec2::Zero(), o);
         ASSERT_TRUE(r.ok()) << r.error;
         double worst = 0.0;
         for (const SimRow& row : r.rows)

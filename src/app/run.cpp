@@ -1,6 +1,8 @@
 #include "scarasim/app/run.hpp"
 
 #include "scarasim/app/run_outputs.hpp"
+#include "scarasim/core/time_grid.hpp"
+#include "scarasim/io/plot_data.hpp"
 
 #include <filesystem>
 #include <limits>
@@ -18,16 +20,31 @@
 
 namespace scarasim {
 
+namespace {
+
+// About what a row of plan.csv and of sim.csv takes [bytes] (15 and 19 numbers of ~20 characters).
+constexpr double kPlanRowBytes = 300.0, kSimRowBytes = 380.0;
+
+// Refuses, before anything is written, an output of more rows than simulate.max_rows.
+void require_rows(const Task& task, const char* what, double rows, double bytes_per_row) {
+    const double most = task.simulate.max_rows;
+    if (rows <= most) return;
+    const double bytes = rows * bytes_per_row;
+    const char* unit = bytes >= 1e9 ? "GB" : "MB";
+    throw task.error("simulate.max_rows",
+                     std::string(what) + " would write " + format_significant(rows, 4) + " rows (about " +
+                         format_significant(bytes / (bytes >= 1e9 ? 1e9 : 1e6), 3) + " " + unit +
+                         " of CSV), more than simulate.max_rows = " + format_significant(most) +
+                         "; lower simulate.rate or the duration, or raise simulate.max_rows");
+}
+
+}  // namespace
+
 TaskPlan plan_task(const Task& task, const RobotModel& model) {
     TaskPlan p;
     p.start_q = task.in_file([&] { return resolve_start(model, task.start); });
     if (task.motion.empty()) return p;
     p.trajectory = task.in_file([&] { return plan_motion(model, p.start_q, task.motion); });
-    const double rows = p.trajectory->duration() * task.simulate.integration.rate;
-    if (rows > kMaxOutputRows)
-        throw task.error("simulate.rate", "the plan lasts " + format_significant(p.trajectory->duration()) + " s: at this rate " +
-                                              format_significant(rows) + " rows, more than " + format_number(kMaxOutputRows));
-    p.rows = sample_plan(*p.trajectory, model, task.simulate.integration.rate);
     p.report = check_plan(*p.trajectory, model);
     return p;
 }
@@ -56,14 +73,12 @@ RunResult check_task(const Task& task, std::ostream& log) {
     return result;
 }
 
-SimulationSetup simulation_setup(const Task& task, const RobotModel& model, const TaskPlan& plan) {
+SimulationSetup simulation_setup(const Task& task, const TaskPlan& plan) {
     const RobotModel controller_model(task.simulate.controller_robot.value_or(task.robot));
     SimulationSetup s{Controller(task.simulate.controller, controller_model, task.simulate.kp, task.simulate.kd,
                                  plan.trajectory ? &*plan.trajectory : nullptr, plan.start_q),
                       task.simulate.integration, task.simulate.initial_q.value_or(plan.start_q),
                       task.simulate.initial_qd.value_or(task.start_qd)};
-    if (!within_joint_limits(model, s.q0))
-        throw task.locate(TaskFailure("simulate.initial.q", "the initial joint angles are outside the joint limits"));
     s.options.duration = task.simulate.duration.value_or(plan.trajectory ? plan.trajectory->duration() : 0.0);
     if (!(s.options.duration > 0.0))
         throw task.error("simulate.duration", "the plan has zero duration; give simulate.duration [s]");
@@ -95,6 +110,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
 
     const RobotModel model(task.robot);
     std::optional<SimulationSetup> setup;
+    std::optional<PlotRecorder> recorder;  // what the plots show, gathered as the rows stream by
     PlotInput plot;
     plot.model = &model;
     plot.title = task.name;
@@ -106,22 +122,38 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
     try {
         planned = plan_task(task, model);
         plot.start_q = planned.start_q;
+        const double rate = task.simulate.integration.rate;
+        const double plan_rows = planned.trajectory ? row_count(planned.trajectory->duration(), rate) : 0.0;
+        const bool simulates = !result.plan || planned.report.feasible();
+        const double sim_rows = simulates ? row_count(task.simulate.duration.value_or(
+                                                          planned.trajectory ? planned.trajectory->duration() : 0.0), rate)
+                                          : 0.0;
+        require_rows(task, "the plan", plan_rows, kPlanRowBytes);
+        if (planned.report.feasible()) require_rows(task, "the simulation", sim_rows, kSimRowBytes);
+        if (plots_on) recorder.emplace(static_cast<size_t>(plan_rows), static_cast<size_t>(sim_rows));
         if (planned.trajectory) {
             result.plan = planned.report;
             plot.trajectory = &*planned.trajectory;
-            plot.plan_rows = &planned.rows;
             plot.report = &*result.plan;
-            write_plan_csv(folder.file("plan.csv"), model, planned.rows);
+            PlanCsv csv(folder.file("plan.csv"), model);
+            sample_plan(*planned.trajectory, model, rate, [&](const PlanRow& row) {
+                csv.row(row);
+                if (recorder) recorder->plan_row(row);
+            });
+            csv.commit();
             if (!options.quiet) print_plan_report(log, task, planned.report);
         }
         if (result.plan && !result.plan->feasible()) {
             fail(1, infeasible_message(task, *result.plan));
         } else {
-            setup.emplace(simulation_setup(task, model, planned));
-            result.simulation = simulate(model, setup->controller, setup->q0, setup->qd0, setup->options);
+            setup.emplace(simulation_setup(task, planned));
+            SimCsv csv(folder.file("sim.csv"), planned.trajectory.has_value());
+            result.simulation = simulate(model, setup->controller, setup->q0, setup->qd0, setup->options, [&](const SimRow& row) {
+                csv.row(row);
+                if (recorder) recorder->sim_row(row);
+            });
+            csv.commit();
             const SimulationResult& sim = *result.simulation;
-            write_sim_csv(folder.file("sim.csv"), sim, planned.trajectory.has_value());
-            plot.simulation = &sim;
             if (!sim.ok()) fail(1, simulation_failure(sim));
             if (!options.quiet) print_simulation_report(log, setup->controller, sim);
         }
@@ -149,6 +181,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
     } else {
         try {
             plot.animate = options.animate;
+            if (recorder) plot.data = &recorder->data();
             result.plots = {"ok", "", render_run_plots(plot, result.output_dir)};
         } catch (const GnuplotError& e) {  // no gnuplot, or one that fails: the CSVs stand
             result.plots = {"skipped", e.what(), {}};

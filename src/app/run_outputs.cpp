@@ -61,40 +61,45 @@ std::string fmt(double v, int digits) {
     return out.str();
 }
 
-// x, y are FK of q on every row. Where a path point is out of reach, q is the nearest pose and the rates
-// and torques are left empty (they describe nothing); `reachable` is 0 where the robot cannot be at the
-// planned point within its joint limits.
-void write_plan_csv(const std::string& path, const RobotModel& model, const std::vector<PlanRow>& rows) {
-    CsvWriter csv(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j",
-                         "reachable"});
+PlanCsv::PlanCsv(const std::string& path, const RobotModel& model)
+    : model_(model),
+      csv_(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j", "reachable"}) {}
+
+void PlanCsv::row(const PlanRow& r) {
     constexpr double empty = std::numeric_limits<double>::quiet_NaN();
-    for (const PlanRow& r : rows) {
-        const TrajectorySample& s = r.sample;
-        if (s.solvable) {
-            csv.row({s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1],
-                     s.xd[0], s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0});
-        } else {
-            const Vec2 x = tip_position(model, s.q);
-            csv.row({s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0});
-        }
+    const TrajectorySample& s = r.sample;
+    if (s.solvable) {
+        csv_.row({s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1], s.xd[0],
+                  s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0});
+    } else {
+        const Vec2 x = tip_position(model_, s.q);
+        csv_.row({s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0});
     }
-    csv.commit();
 }
 
-void write_sim_csv(const std::string& path, const SimulationResult& sim, bool with_reference) {
+void PlanCsv::commit() { csv_.commit(); }
+
+namespace {
+std::vector<std::string> sim_columns(bool with_reference) {
     std::vector<std::string> columns = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
                                         "x", "y", "xd", "yd", "energy"};
     if (with_reference) columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
-    CsvWriter csv(path, columns);
-    std::vector<double> values;
-    for (const SimRow& r : sim.rows) {
-        values = {r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1],
-                  r.x[0], r.x[1], r.xd[0], r.xd[1], r.energy};
-        if (with_reference) values.insert(values.end(), {r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy});
-        csv.row(values);
-    }
-    csv.commit();
+    return columns;
 }
+}  // namespace
+
+SimCsv::SimCsv(const std::string& path, bool with_reference) : with_reference_(with_reference), csv_(path, sim_columns(with_reference)) {}
+
+void SimCsv::row(const SimRow& r) {
+    if (with_reference_)
+        csv_.row({r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
+                  r.xd[1], r.energy, r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy});
+    else
+        csv_.row({r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
+                  r.xd[1], r.energy});
+}
+
+void SimCsv::commit() { csv_.commit(); }
 
 void write_summary(const std::string& path, const Task& task, const RunResult& result, const SimulationSetup* setup) {
     AtomicFile file(path);
@@ -160,8 +165,8 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
             .value("rtol", sim_options->rtol)
             .value("atol", sim_options->atol)
             .value("duration", sim_options->duration)
-            .value("simulated_until", s.rows.empty() ? 0.0 : s.rows.back().t)
-            .value("rows", static_cast<long>(s.rows.size()))
+            .value("simulated_until", s.last_time)
+            .value("rows", s.row_count)
             .value("steps", s.stats.steps)
             .value("rhs_evaluations", s.stats.rhs_evaluations)
             .value("jacobian_evaluations", s.stats.jacobian_evaluations)
@@ -220,7 +225,7 @@ void print_plan_report(std::ostream& log, const Task& task, const PlanReport& re
 }
 
 std::string simulation_failure(const SimulationResult& sim) {
-    if (!sim.error.empty()) return "integrator failure at t = " + fmt(sim.rows.back().t) + " s: " + sim.error;
+    if (!sim.error.empty()) return "integrator failure at t = " + fmt(sim.last_time) + " s: " + sim.error;
     if (!sim.limit_event) return "";
     const JointLimitEvent& e = *sim.limit_event;
     return "joint " + std::to_string(e.joint + 1) + " reached its limit " + fmt(rad_to_deg(e.position)) + " deg at t = " +
@@ -228,8 +233,8 @@ std::string simulation_failure(const SimulationResult& sim) {
 }
 
 void print_simulation_report(std::ostream& log, const Controller& controller, const SimulationResult& sim) {
-    log << "simulation: " << to_string(controller.kind()) << ", " << sim.rows.size() << " rows to t = "
-        << fmt(sim.rows.back().t) << " s, " << sim.stats.steps << " steps, " << sim.stats.rhs_evaluations
+    log << "simulation: " << to_string(controller.kind()) << ", " << sim.row_count << " rows to t = "
+        << fmt(sim.last_time) << " s, " << sim.stats.steps << " steps, " << sim.stats.rhs_evaluations
         << " rhs evaluations";
     if (controller.has_reference()) log << ", max tip error " << fmt(sim.max_e_xy) << " m";
     if (sim.energy_drift) log << ", energy drift " << fmt(*sim.energy_drift);

@@ -31,7 +31,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr size_t kMaxPlotRows = 4000;
 constexpr const char* kEnvelopePalette =
     "set palette defined (0 '#ffffff', 1 '#c6dbef', 2 '#fdd0a2', 3 '#c7e9c0')\n"
     "set palette maxcolors 4\nset cbrange [-0.5:3.5]\nunset colorbox\n";
@@ -54,14 +53,6 @@ std::ostream& operator<<(std::ostream& os, Num n) {
     return os << b;
 }
 
-// At most about kMaxPlotRows evenly spaced rows, always with the last.
-std::vector<size_t> plot_indices(size_t rows) {
-    const size_t stride = std::max<size_t>(1, (rows + kMaxPlotRows - 1) / kMaxPlotRows);
-    std::vector<size_t> out;
-    for (size_t i = 0; i < rows; i += stride) out.push_back(i);
-    if (rows > 0 && out.back() != rows - 1) out.push_back(rows - 1);
-    return out;
-}
 
 void envelope_data(std::ostream& s, const RobotModel& model) {
     const EnvelopeGrid grid = compute_envelope(model);
@@ -277,23 +268,16 @@ struct Renderer {
 
     void data() {
         envelope_data(s, *in.model);
-        if (in.plan_rows) {
-            const auto& rows = *in.plan_rows;
+        const PlotData* d = in.data;
+        if (has_plan()) {
             s << "$plan << EOD\n";
-            for (size_t i : plot_indices(rows.size())) {
-                const TrajectorySample& p = rows[i].sample;
-                s << Num{p.t} << ' ' << Num{rad_to_deg(p.q[0])} << ' ' << Num{rad_to_deg(p.q[1])} << ' '
-                  << Num{rad_to_deg(p.qd[0])} << ' ' << Num{rad_to_deg(p.qd[1])} << ' ' << Num{rows[i].tau[0]} << ' '
-                  << Num{rows[i].tau[1]} << ' ' << Num{p.x.x()} << ' ' << Num{p.x.y()} << '\n';
+            for (const auto& row : d->plan) {
+                for (size_t c = 0; c < row.size(); ++c) s << (c ? " " : "") << Num{row[c]};
+                s << '\n';
             }
             s << "EOD\n$unreachable << EOD\n";
-            bool any = false;
-            for (const PlanRow& r : rows)
-                if (!r.sample.reachable) {
-                    s << Num{r.sample.x.x()} << ' ' << Num{r.sample.x.y()} << '\n';
-                    any = true;
-                }
-            if (!any) s << "NaN NaN\n";
+            for (const Vec2& p : d->unreachable) s << Num{p.x()} << ' ' << Num{p.y()} << '\n';
+            if (d->unreachable.empty()) s << "NaN NaN\n";
             s << "EOD\n$targets << EOD\n";
             for (size_t k = 0; k < in.trajectory->segments().size(); ++k) {
                 const Vec2 p = in.trajectory->sample_segment(k, in.trajectory->segments()[k].duration()).x;
@@ -301,24 +285,19 @@ struct Renderer {
             }
             s << "EOD\n";
         }
-        if (in.simulation) {
-            const auto& rows = in.simulation->rows;
+        if (has_sim()) {
             s << "$sim << EOD\n";
-            for (size_t i : plot_indices(rows.size())) {
-                const SimRow& r = rows[i];
-                s << Num{r.t} << ' ' << Num{rad_to_deg(r.q[0])} << ' ' << Num{rad_to_deg(r.q[1])} << ' '
-                  << Num{rad_to_deg(r.qd[0])} << ' ' << Num{rad_to_deg(r.qd[1])} << ' ' << Num{r.tau[0]} << ' '
-                  << Num{r.tau[1]} << ' ' << Num{r.x.x()} << ' ' << Num{r.x.y()} << ' ' << Num{r.e_xy * 1e3} << ' '
-                  << Num{rad_to_deg(r.q[0] - r.q_ref[0])} << ' ' << Num{rad_to_deg(r.q[1] - r.q_ref[1])} << '\n';
+            for (const auto& row : d->sim) {
+                for (size_t c = 0; c < row.size(); ++c) s << (c ? " " : "") << Num{row[c]};
+                s << '\n';
             }
             s << "EOD\n";
         }
         // The arm at evenly spaced instants: base, elbow, tip, blank line.
         s << "$arms << EOD\n";
         std::vector<Vec2> poses;
-        if (in.simulation && !in.simulation->rows.empty()) {
-            const auto& rows = in.simulation->rows;
-            for (int k = 0; k < 7; ++k) poses.push_back(rows[(rows.size() - 1) * static_cast<size_t>(k) / 6].q);
+        if (has_sim() && !d->sim_poses.empty()) {
+            poses = d->sim_poses;
         } else if (in.trajectory) {
             for (int k = 0; k < 7; ++k) poses.push_back(in.trajectory->sample(in.trajectory->duration() * k / 6.0).q);
         } else {
@@ -333,15 +312,18 @@ struct Renderer {
         s << "EOD\n$start << EOD\n" << Num{start.x()} << ' ' << Num{start.y()} << "\nEOD\n";
     }
 
+    bool has_plan() const { return in.data && in.trajectory && !in.data->plan.empty(); }
+    bool has_sim() const { return in.data && !in.data->sim.empty(); }
+
     void arm() {
         output("arm.png", "pngcairo size 1100,900 enhanced font 'sans,11'");
         xy_frame(s, *in.model, in.title + ": arm over the work envelope");
         s << kEnvelopePalette << "plot " << envelope_layers(false);
-        if (in.plan_rows) s << ", $plan using 8:9 with lines lw 2 dt 2 lc rgb '#08519c' title 'planned tip path'";
-        if (in.simulation) s << ", $sim using 8:9 with lines lw 1.5 lc rgb '#cb181d' title 'simulated tip path'";
+        if (has_plan()) s << ", $plan using 8:9 with lines lw 2 dt 2 lc rgb '#08519c' title 'planned tip path'";
+        if (has_sim()) s << ", $sim using 8:9 with lines lw 1.5 lc rgb '#cb181d' title 'simulated tip path'";
         s << ", $arms with linespoints lw 3 pt 7 ps 0.9 lc rgb '#404040' title 'arm at 7 instants'"
           << ", $start with points pt 7 ps 2 lc rgb '#238b45' title 'start'";
-        if (in.plan_rows)
+        if (has_plan())
             s << ", $targets with points pt 9 ps 1.8 lc rgb '#6a51a3' title 'segment targets'"
               << ", $unreachable with points pt 2 ps 1.2 lw 2 lc rgb '#e31a1c' title 'unreachable / elbow change'";
         s << "\n";
@@ -356,19 +338,19 @@ struct Renderer {
     }
 
     void joints() {
-        if (!in.plan_rows && !in.simulation) return;
+        if (!has_plan() && !has_sim()) return;
         output("joints.png", "pngcairo size 1100,900 enhanced font 'sans,11'");
         s << "set multiplot layout 2,1 title " << gp_title(in.title + ": joint motion") << "\nset grid\nset xlabel 't [s]'\n";
         auto panel = [&](const char* ylabel, int c1, int c2, const char* what) {
             s << "set ylabel '" << ylabel << "'\nplot ";
             bool first = true;
             auto sep = [&] { s << (first ? "" : ", "); first = false; };
-            if (in.simulation) {
+            if (has_sim()) {
                 sep();
                 s << "$sim using 1:" << c1 << " with lines lw 2 lc rgb '#cb181d' title '" << what << "_1 simulated', "
                   << "$sim using 1:" << c2 << " with lines lw 2 lc rgb '#08519c' title '" << what << "_2 simulated'";
             }
-            if (in.plan_rows) {
+            if (has_plan()) {
                 sep();
                 s << "$plan using 1:" << c1 << " with lines lw 1.5 dt 2 lc rgb '#fc9272' title '" << what << "_1 planned', "
                   << "$plan using 1:" << c2 << " with lines lw 1.5 dt 2 lc rgb '#6baed6' title '" << what << "_2 planned'";
@@ -382,17 +364,17 @@ struct Renderer {
     }
 
     void torques() {
-        if (!in.plan_rows && !in.simulation) return;
+        if (!has_plan() && !has_sim()) return;
         output("torques.png", "pngcairo size 1100,700 enhanced font 'sans,11'");
         s << "set title " << gp_title(in.title + ": joint torques") << "\nset offsets 0, 0, graph 0.08, graph 0.08\nset grid\nset xlabel 't [s]'\nset ylabel 'torque [N m]'\nplot ";
         bool first = true;
         auto sep = [&] { s << (first ? "" : ", "); first = false; };
-        if (in.simulation) {
+        if (has_sim()) {
             sep();
             s << "$sim using 1:6 with lines lw 2 lc rgb '#cb181d' title 'tau_1 applied', "
               << "$sim using 1:7 with lines lw 2 lc rgb '#08519c' title 'tau_2 applied'";
         }
-        if (in.plan_rows) {
+        if (has_plan()) {
             sep();
             s << "$plan using 1:6 with lines lw 1.5 dt 2 lc rgb '#fc9272' title 'tau_1 planned (inverse dynamics)', "
               << "$plan using 1:7 with lines lw 1.5 dt 2 lc rgb '#6baed6' title 'tau_2 planned (inverse dynamics)'";
@@ -408,7 +390,7 @@ struct Renderer {
     }
 
     void error() {
-        if (!in.simulation || !in.plan_rows) return;
+        if (!has_sim() || !has_plan()) return;
         output("error.png", "pngcairo size 1100,800 enhanced font 'sans,11'");
         s << "set multiplot layout 2,1 title " << gp_title(in.title + ": tracking error (simulated - planned)")
           << "\nset grid\nset xlabel 't [s]'\n"
@@ -461,19 +443,16 @@ struct Renderer {
 
     void animation() {
         if (!in.animate) return;
-        const auto* rows = in.simulation ? &in.simulation->rows : nullptr;
-        if (!rows || rows->empty()) return;
+        if (!in.data || in.data->frames.empty()) return;
         output("arm.gif", "gif animate delay 4 loop 0 size 640,640 font 'sans,10'");
         const double r = in.model->reach() * 1.08;
         s << "set size ratio -1\nset xrange [" << Num{-r} << ":" << Num{r} << "]\nset yrange [" << Num{-r} << ":" << Num{r}
           << "]\nset grid\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset key off\n";
-        const size_t frames = std::min<size_t>(100, rows->size());
-        for (size_t k = 0; k < frames; ++k) {
-            const SimRow& row = (*rows)[(rows->size() - 1) * k / std::max<size_t>(1, frames - 1)];
-            const ArmPose pose = forward_kinematics(*in.model, row.q);
-            s << "set title " << gp_title(in.title + "  t = " + std::to_string(row.t).substr(0, 5) + " s") << "\n"
+        for (const auto& [t, q] : in.data->frames) {
+            const ArmPose pose = forward_kinematics(*in.model, q);
+            s << "set title " << gp_title(in.title + "  t = " + std::to_string(t).substr(0, 5) + " s") << "\n"
               << "plot $bound_righty with lines lc rgb '#9ecae1', $bound_lefty with lines dt 2 lc rgb '#fdae6b'";
-            if (in.plan_rows) s << ", $plan using 8:9 with lines dt 2 lc rgb '#08519c'";
+            if (has_plan()) s << ", $plan using 8:9 with lines dt 2 lc rgb '#08519c'";
             s << ", '-' with linespoints lw 4 pt 7 lc rgb '#404040'\n0 0\n" << Num{pose.elbow.x()} << ' '
               << Num{pose.elbow.y()} << '\n' << Num{pose.tip.x()} << ' ' << Num{pose.tip.y()} << "\ne\n";
         }

@@ -336,7 +336,13 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
 }
 
 void Reader::simulate(const ConfigNode& n) {
-    keys(n, "simulate", {"controller", "gains", "duration", "rate", "rtol", "atol", "method", "initial", "controller_model"});
+    keys(n, "simulate", {"controller", "gains", "duration", "rate", "rtol", "atol", "method", "initial", "controller_model",
+                         "max_rows"});
+    if (auto* v = n.find("max_rows")) {
+        const double m = positive(*v, "simulate.max_rows", "rows");
+        if (m != std::floor(m)) fail(*v, "simulate.max_rows", "'" + v->value + "' is not a whole number of rows");
+        task_.simulate.max_rows = m;
+    }
     SimulateSpec& s = task_.simulate;
     if (auto* v = n.find("controller")) s.controller = choice(*v, "simulate.controller", kControllerNames);
     if (auto* g = n.find("gains")) {
@@ -441,10 +447,9 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
     if (task.simulate.controller == ControllerKind::none && !task.simulate.duration)
         throw InputError("simulate.duration", "missing; controller none needs a simulation duration [s]", file,
                          task.line_of("simulate"));
-    const double rows = task.simulate.duration.value_or(0.0) * task.simulate.integration.rate;
-    if (rows > kMaxOutputRows)
-        throw InputError("simulate.rate", "duration x rate = " + format_significant(rows) + " rows is more than " +
-                                              format_number(kMaxOutputRows), file, task.line_of("simulate.rate"));
+    if (task.simulate.initial_q && !within_joint_limits(RobotModel(task.robot), *task.simulate.initial_q))
+        throw InputError("simulate.initial.q", "the initial joint angles are outside the joint limits", file,
+                         task.line_of("simulate.initial.q"));
     return task;
 }
 

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "scarasim/core/error.hpp"
+#include "scarasim/core/time_grid.hpp"
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/motion/motion_geometry.hpp"
 
@@ -191,20 +192,22 @@ Trajectory plan_motion(const RobotModel& model, const Vec2& start_q, const std::
     return Trajectory(model, start_q, std::move(segments));
 }
 
-std::vector<PlanRow> sample_plan(const Trajectory& trajectory, const RobotModel& model, double rate) {
-    const double duration = trajectory.duration();
-    const long n = static_cast<long>(std::floor(duration * rate + 1e-9));
-    std::vector<PlanRow> rows;
-    rows.reserve(static_cast<size_t>(n) + 2);
-    auto add = [&](double t) {
+void sample_plan(const Trajectory& trajectory, const RobotModel& model, double rate,
+                 const std::function<void(const PlanRow&)>& sink) {
+    const TimeGrid grid(trajectory.duration(), rate);
+    for (long k = 0; k < grid.rows(); ++k) {
         PlanRow row;
-        row.sample = trajectory.sample(t);
+        row.sample = trajectory.sample(grid.at(k));
         row.tau = inverse_dynamics(model, row.sample.q, row.sample.qd, row.sample.qdd);
         row.det_j = jacobian_determinant(model, row.sample.q);
-        rows.push_back(row);
-    };
-    for (long k = 0; k <= n; ++k) add(static_cast<double>(k) / rate);
-    if (duration - static_cast<double>(n) / rate > 1e-9 / rate) add(duration);
+        sink(row);
+    }
+}
+
+std::vector<PlanRow> sample_plan(const Trajectory& trajectory, const RobotModel& model, double rate) {
+    std::vector<PlanRow> rows;
+    rows.reserve(static_cast<size_t>(TimeGrid(trajectory.duration(), rate).rows()));
+    sample_plan(trajectory, model, rate, [&](const PlanRow& row) { rows.push_back(row); });
     return rows;
 }
 

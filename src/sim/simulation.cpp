@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "scarasim/core/error.hpp"
+#include "scarasim/core/time_grid.hpp"
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/model/kinematics.hpp"
 
@@ -47,8 +48,17 @@ void ArmOde::roots(double, const double* y, double* g) {
     }
 }
 
-SimulationResult simulate(const RobotModel& plant, const Controller& controller, const Vec2& q0, const Vec2& qd0,
+SimulationRecord simulate(const RobotModel& plant, const Controller& controller, const Vec2& q0, const Vec2& qd0,
                           const SimulationOptions& options) {
+    SimulationRecord record;
+    record.rows.reserve(static_cast<size_t>(std::clamp<long>(TimeGrid(options.duration, options.rate).rows(), 0, 1 << 20)));
+    static_cast<SimulationResult&>(record) =
+        simulate(plant, controller, q0, qd0, options, [&](const SimRow& row) { record.rows.push_back(row); });
+    return record;
+}
+
+SimulationResult simulate(const RobotModel& plant, const Controller& controller, const Vec2& q0, const Vec2& qd0,
+                          const SimulationOptions& options, const RowSink& sink) {
     const auto started = std::chrono::steady_clock::now();
     SimulationResult result;
     const bool limits = options.stop_at_joint_limits;
@@ -87,12 +97,12 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
         }
         max_energy_error = std::max(max_energy_error, std::abs(row.energy - e0));
         max_kinetic = std::max(max_kinetic, kinetic_energy(plant, row.q, row.qd));
-        result.rows.push_back(row);
+        ++result.row_count;
+        result.last_time = t;
+        sink(row);
     };
 
-    const long n = static_cast<long>(std::floor(options.duration * options.rate + 1e-9));
-    const bool extra_end = options.duration - static_cast<double>(n) / options.rate > 1e-9 / options.rate;
-    result.rows.reserve(static_cast<size_t>(n) + 2);
+    const TimeGrid grid(options.duration, options.rate);
     // Where the commanded torque is not smooth, the integration stops exactly and restarts the method,
     // so that no step (and no multistep history) straddles the kink.
     // Breakpoints closer than 1e-9 s (relative) to the one before are one: CVODE cannot stop twice there.
@@ -130,13 +140,13 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
         const long budget = static_cast<long>(std::max(1.0e6, kStepsPerSecond * options.duration));
         auto within_budget = [&] {
             if (integrator.steps() > budget)
-                throw std::runtime_error("more than " + std::to_string(budget) + " integration steps for " +
+                throw IntegratorFailure("more than " + std::to_string(budget) + " integration steps for " +
                                          format_significant(options.duration) +
                                          " s of motion: is the closed loop too stiff or too fast to follow (simulate.gains)?");
         };
         bool stopped = false;
-        for (long k = 1; k <= n + (extra_end ? 1 : 0) && !stopped; ++k) {
-            const double t_out = k <= n ? static_cast<double>(k) / options.rate : options.duration;
+        for (long k = 1; k < grid.rows() && !stopped; ++k) {
+            const double t_out = grid.at(k);
             double t = 0.0;
             int signs[4] = {0, 0, 0, 0};
             while (!stopped && next_break < breaks.size() && breaks[next_break] < t_out - gap * std::max(1.0, t_out)) {
@@ -166,7 +176,7 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
             if (on_break && !stopped) pass_break(t);
             within_budget();
         }
-    } catch (const std::runtime_error& e) {
+    } catch (const IntegratorFailure& e) {
         result.error = e.what();
     }
     result.stats = integrator.stats();

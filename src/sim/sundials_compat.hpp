@@ -12,6 +12,8 @@
 //                                                   SUNLogger, whose default prints them to stdout
 #pragma once
 
+#include "scarasim/sim/cvode_integrator.hpp"
+
 #include <cvode/cvode.h>
 #include <sundials/sundials_config.h>
 #include <sundials/sundials_context.h>
@@ -51,17 +53,17 @@ inline constexpr int success = SUN_SUCCESS;
 inline constexpr int success = SUNLS_SUCCESS;
 #endif
 
-/// Throws std::runtime_error naming the SUNDIALS call when its flag is negative (a failure); `detail`
+/// Throws IntegratorFailure naming the SUNDIALS call when its flag is negative (a failure); `detail`
 /// (the message SUNDIALS reported, if any) is appended.
 inline void check_flag(int flag, const char* call, const std::string& detail = {}) {
     if (flag < 0)
-        throw std::runtime_error(std::string(call) + " failed with flag " + std::to_string(flag) +
+        throw IntegratorFailure(std::string(call) + " failed with flag " + std::to_string(flag) +
                                  (detail.empty() ? "" : ": " + detail));
 }
 
 template <typename T>
 T* check_pointer(T* pointer, const char* call) {
-    if (pointer == nullptr) throw std::runtime_error(std::string(call) + " returned no object");
+    if (pointer == nullptr) throw IntegratorFailure(std::string(call) + " returned no object");
     return pointer;
 }
 

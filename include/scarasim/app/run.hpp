@@ -41,12 +41,11 @@ struct RunResult {
     const char* status() const { return exit_code == 0 ? "ok" : "failed"; }
 };
 
-/// A task's plan: its start pose, its trajectory (none without motion), the samples at the output
-/// rate and the report on the continuous motion.
+/// A task's plan: its start pose, its trajectory (none without motion) and the report on the continuous
+/// motion. (Its rows at the output rate are streamed where they are written: sample_plan.)
 struct TaskPlan {
     Vec2 start_q = Vec2::Zero();  ///< [rad]
     std::optional<Trajectory> trajectory;
-    std::vector<PlanRow> rows;
     PlanReport report;
 };
 
@@ -62,9 +61,9 @@ struct SimulationSetup {
     Vec2 q0 = Vec2::Zero();     ///< [rad]: simulate.initial.q, else the start pose
     Vec2 qd0 = Vec2::Zero();    ///< [rad/s]: simulate.initial.qd, else start.qd
 };
-/// Throws TaskFailure when the initial pose is outside the joint limits, InputError when there is
+/// Throws InputError when there is
 /// nothing to simulate for (no duration). `plan` must outlive the result (the controller follows it).
-SimulationSetup simulation_setup(const Task& task, const RobotModel& model, const TaskPlan& plan);
+SimulationSetup simulation_setup(const Task& task, const TaskPlan& plan);
 
 /// The output folder a task writes to.
 std::string output_dir_of(const Task& task, const std::string& override_dir);

@@ -8,17 +8,37 @@
 #include <vector>
 
 #include "scarasim/app/run.hpp"
+#include "scarasim/io/output_files.hpp"
 
 namespace scarasim {
 
-/// plan.csv: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,reachable. x, y are FK of q on every
-/// row; where a path point is out of reach, q is the nearest pose and the rates and torques are empty
-/// cells; reachable is 1 where the robot can be at the planned point within its joint limits, else 0.
-void write_plan_csv(const std::string& path, const RobotModel& model, const std::vector<PlanRow>& rows);
+/// plan.csv, row by row as the plan is sampled: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,
+/// reachable. x, y are FK of q on every row; where a path point is out of reach, q is the nearest pose
+/// and the rates and torques are empty cells; reachable is 1 where the robot can be at the planned
+/// point within its joint limits, else 0.
+class PlanCsv {
+public:
+    PlanCsv(const std::string& path, const RobotModel& model);
+    void row(const PlanRow& row);
+    void commit();
 
-/// sim.csv: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,energy and, with a planned reference,
-/// q1_ref,q2_ref,x_ref,y_ref,e_xy.
-void write_sim_csv(const std::string& path, const SimulationResult& sim, bool with_reference);
+private:
+    const RobotModel& model_;
+    CsvWriter csv_;
+};
+
+/// sim.csv, row by row as the simulation produces them: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,
+/// energy and, with a planned reference, q1_ref,q2_ref,x_ref,y_ref,e_xy.
+class SimCsv {
+public:
+    SimCsv(const std::string& path, bool with_reference);
+    void row(const SimRow& row);
+    void commit();
+
+private:
+    bool with_reference_;
+    CsvWriter csv_;
+};
 
 /// summary.json of a run (README "summary.json"); `setup` is null when nothing was simulated.
 void write_summary(const std::string& path, const Task& task, const RunResult& result, const SimulationSetup* setup);

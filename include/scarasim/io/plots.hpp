@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "scarasim/core/error.hpp"
+#include "scarasim/io/plot_data.hpp"
 #include "scarasim/motion/plan_check.hpp"
 #include "scarasim/motion/planner.hpp"
 #include "scarasim/sim/simulation.hpp"
@@ -16,9 +17,8 @@ struct PlotInput {
     const RobotModel* model = nullptr;
     Vec2 start_q = Vec2::Zero();                    ///< [rad]
     const Trajectory* trajectory = nullptr;         ///< may be null (no motion)
-    const std::vector<PlanRow>* plan_rows = nullptr;
     const PlanReport* report = nullptr;
-    const SimulationResult* simulation = nullptr;   ///< may be null (not simulated)
+    const PlotData* data = nullptr;                 ///< the plan's and the simulation's rows, decimated
     std::string title;
     bool animate = false;
 };

@@ -18,8 +18,6 @@ namespace scarasim {
 
 enum class TaskFormat { yaml, ini };
 
-/// The most rows a plan or simulation may have (about 600 MB of CSV).
-constexpr double kMaxOutputRows = 2.0e6;
 
 struct SimulateSpec {
     ControllerKind controller = ControllerKind::computed_torque;
@@ -28,6 +26,9 @@ struct SimulateSpec {
     std::optional<double> duration;  ///< [s]; default: the plan's
     /// Output rate, tolerances and method; its duration is set from `duration` or the plan when run.
     SimulationOptions integration;
+    /// The most rows plan.csv or sim.csv may have (rows are streamed: memory does not grow with them,
+    /// but the disk does); a run that would write more fails before it starts.
+    double max_rows = 1.0e8;
     std::optional<Vec2> initial_q;   ///< [rad]; default: the start pose
     std::optional<Vec2> initial_qd;  ///< [rad/s]; default: the start velocity
     /// Robot the controller believes in (e.g. without the payload); default: the plant itself.

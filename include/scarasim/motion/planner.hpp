@@ -2,6 +2,7 @@
 // every segment), and samples it with the inverse-dynamics torques it needs.
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "scarasim/motion/motion_spec.hpp"
@@ -27,7 +28,10 @@ struct PlanRow {
     double det_j = 0.0;       ///< det J [m^2]
 };
 
-/// Samples at t_k = k / rate, k = 0..floor(T rate), and at T when that is not on the grid.
+/// Samples on the output grid (TimeGrid: t_k = k / rate, and T), each row handed to `sink` in order.
+void sample_plan(const Trajectory& trajectory, const RobotModel& model, double rate,
+                 const std::function<void(const PlanRow&)>& sink);
+/// The same, the rows kept.
 std::vector<PlanRow> sample_plan(const Trajectory& trajectory, const RobotModel& model, double rate);
 
 }  // namespace scarasim

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "scarasim/core/enum_names.hpp"
@@ -26,6 +27,12 @@ struct IntegratorStats {
     long jacobian_evaluations = 0;
     long error_test_failures = 0;
     long nonlinear_failures = 0;
+};
+
+/// The integration could not go on (a CVODE call failed, too many steps): the run ends with what it has.
+class IntegratorFailure : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
 };
 
 /// BDF (stiff) or Adams–Moulton (non-stiff, e.g. free motion).
@@ -64,7 +71,7 @@ public:
     /// Integrates to `t_out` (CV_NORMAL: the solver steps past it, up to a stop time, and interpolates).
     /// Returns root with `t` set to the root time and `root_signs` (one per root function: +1/-1
     /// rising/falling, 0 none) when a root function crossed zero first. y holds the state at `t`. Throws
-    /// std::runtime_error naming the CVODE call on failure.
+    /// IntegratorFailure naming the CVODE call on failure.
     Outcome advance(double t_out, double& t, double* y, int* root_signs = nullptr);
 
     IntegratorStats stats() const;

@@ -3,6 +3,7 @@
 //   d/dt [q, qd] = [qd, M(q)^-1 (sat(tau(t, q, qd)) - b(q, qd) - g(q) - tau_f(qd))]
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -73,8 +74,10 @@ struct JointLimitEvent {
     double velocity;  ///< [rad/s] at the crossing
 };
 
+/// What a simulation did; its rows went to the RowSink as they were produced (none is kept here).
 struct SimulationResult {
-    std::vector<SimRow> rows;
+    long row_count = 0;       ///< rows produced
+    double last_time = 0.0;   ///< time of the last row [s]
     IntegratorStats stats;
     std::optional<JointLimitEvent> limit_event;  ///< set when a joint limit stopped the run
     std::string error;                           ///< integrator failure, "" if none
@@ -86,10 +89,22 @@ struct SimulationResult {
     bool ok() const { return !limit_event && error.empty(); }
 };
 
-/// Simulates the plant from (q0, qd0) under the controller, rows at t_k = k / rate and at the end.
-/// A joint limit crossing ends the run there (limit_event); an integrator failure ends it with `error`.
-/// Either way the rows up to then are kept.
+/// Receives each row as it is produced, in time order. It may throw (an output that cannot be
+/// written): the simulation then stops and the exception goes on to the caller.
+using RowSink = std::function<void(const SimRow&)>;
+
+/// Simulates the plant from (q0, qd0) under the controller, rows at t_k = k / rate and at the end,
+/// each handed to `sink` as it is produced (memory does not grow with the duration). A joint limit
+/// crossing ends the run there (limit_event); an integrator failure ends it with `error`. Either way
+/// the rows up to then have been handed over.
 SimulationResult simulate(const RobotModel& plant, const Controller& controller, const Vec2& q0, const Vec2& qd0,
+                          const SimulationOptions& options, const RowSink& sink);
+
+/// A simulation with its rows kept (for programs that want them in memory).
+struct SimulationRecord : SimulationResult {
+    std::vector<SimRow> rows;
+};
+SimulationRecord simulate(const RobotModel& plant, const Controller& controller, const Vec2& q0, const Vec2& qd0,
                           const SimulationOptions& options);
 
 }  // namespace scarasim
