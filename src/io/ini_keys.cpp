@@ -20,6 +20,7 @@ constexpr MapSection kMapSections[] = {
     {"start", "start", ""},
     {"simulate", "simulate", "simulate"},
     {"output", "output", ""},
+    {"sweep", "sweep", ""},  // its keys are task keys, "robot.payload": one entry each (io/sweep)
 };
 
 // Numbered sections: [<ini>N] (N from 1) is the list element <yaml>[N - 1].

@@ -222,8 +222,14 @@ public:
         require_utf8(e.name, "", "the key", file_, e.line);
         require_utf8(e.value, shown, "the value", file_, e.line);
         if (e.name.empty()) throw InputError(e.section.empty() ? "" : "[" + e.section + "]", "a key name is missing before '='", file_, e.line);
-        if (!std::all_of(e.name.begin(), e.name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }))
-            throw InputError(shown, "not a key name: keys are letters, digits and _", file_, e.line);
+        // [sweep] names task keys as paths: robot.payload, motion[0].speed (io/sweep checks them).
+        const bool sweep = e.section == "sweep";
+        if (!std::all_of(e.name.begin(), e.name.end(), [&](char c) {
+                return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || (sweep && (c == '.' || c == '[' || c == ']'));
+            }))
+            throw InputError(shown, sweep ? "not a key of the task: write it as the YAML form does, e.g. robot.payload or motion[0].speed"
+                                          : "not a key name: keys are letters, digits and _",
+                             file_, e.line);
         if (!seen_.insert(e.section + "\n" + e.name).second)
             throw InputError(shown, "key given twice (or a continuation line)", file_, e.line);
         ConfigNode leaf = scalar_or_list(e.value, e.line, values_, shown, file_);
@@ -256,9 +262,13 @@ public:
         const auto path = yaml_path_of(e.section, e.name);
         if (!path)
             throw InputError("[" + e.section + "]", "unknown section; expected robot, link1, link2, start, motion.N, "
-                                                    "simulate, controller_model, controller_link1/2 or output",
+                                                    "simulate, controller_model, controller_link1/2, output or sweep",
                              file_, e.section_line);
         insert(*path, std::move(leaf), shown, e.line);
+        if (sweep) {  // the section's own line is where the sweep is
+            ConfigNode& group = root.entries[index_[""].at("sweep")].second;
+            if (group.key_line == 0) group.key_line = e.section_line;
+        }
     }
 
     // [link1] and [link2] become robot.links, [motion.N] the list motion, in the order of N.

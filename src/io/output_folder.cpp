@@ -57,9 +57,9 @@ std::string lock_holder(int fd) {
 
 enum class Locked { yes, busy, unsupported };
 
-Locked try_lock(int fd, bool block) {
+Locked try_lock(int fd, bool block, bool shared = false) {
     for (;;) {
-        if (::flock(fd, LOCK_EX | (block ? 0 : LOCK_NB)) == 0) return Locked::yes;
+        if (::flock(fd, (shared ? LOCK_SH : LOCK_EX) | (block ? 0 : LOCK_NB)) == 0) return Locked::yes;
         if (errno == EINTR) continue;
         if (errno == EWOULDBLOCK) return Locked::busy;
         return Locked::unsupported;  // EBADF, ENOLCK, EOPNOTSUPP: a file system that cannot lock a folder (NFS)
@@ -97,7 +97,8 @@ void make_folder(const std::string& path) {
 
 }  // namespace
 
-OutputFolder::OutputFolder(std::string path, Wait wait, std::ostream* notices) : path_(std::move(path)) {
+OutputFolder::OutputFolder(std::string path, Wait wait, std::ostream* notices, Access access) : path_(std::move(path)) {
+    const bool shared = access == Access::shared;
     if (path_.empty()) throw InputError("", "the output folder needs a name");
     auto release = [this] {
         if (lock_fd_ >= 0) ::close(lock_fd_);
@@ -120,12 +121,12 @@ OutputFolder::OutputFolder(std::string path, Wait wait, std::ostream* notices) :
                 throw OutputError("cannot open the output folder " + in_quotes(path_) + ": " + describe_write_error(e));
             }
             int locked_fd = fd_;
-            Locked state = try_lock(fd_, false);
+            Locked state = try_lock(fd_, false, shared);
             if (state == Locked::unsupported) {
                 lock_fd_ = ::open(file(".scarasim.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
                 if (lock_fd_ < 0) throw cannot_lock(errno);
                 locked_fd = lock_fd_;
-                state = try_lock(lock_fd_, false);
+                state = try_lock(lock_fd_, false, shared);
                 if (state == Locked::unsupported) throw cannot_lock(errno);
             }
             if (state == Locked::busy) {
@@ -136,7 +137,7 @@ OutputFolder::OutputFolder(std::string path, Wait wait, std::ostream* notices) :
                     *notices << "scarasim: waiting for " << printable(in_quotes(path_)) << ": another scarasim process" << holder
                              << " is writing there\n"
                              << std::flush;
-                if (try_lock(locked_fd, true) != Locked::yes) throw cannot_lock(errno);
+                if (try_lock(locked_fd, true, shared) != Locked::yes) throw cannot_lock(errno);
             }
             if (same_file(fd_, path_)) return;
             release();
@@ -146,6 +147,23 @@ OutputFolder::OutputFolder(std::string path, Wait wait, std::ostream* notices) :
         release();
         throw;
     }
+}
+
+LockFile::LockFile(const std::string& path) {
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
+    if (fd_ < 0) throw OutputError("cannot open the lock file " + in_quotes(path) + ": " + describe_write_error(errno));
+    const Locked state = try_lock(fd_, false);
+    if (state == Locked::yes) return;
+    const int e = errno;
+    const std::string holder = state == Locked::busy ? lock_holder(fd_) : "";
+    ::close(fd_);
+    fd_ = -1;
+    if (state == Locked::busy) throw OutputError(in_quotes(path) + " is in use by another scarasim process" + holder);
+    throw OutputError("cannot lock " + in_quotes(path) + ": " + describe_write_error(e));
+}
+
+LockFile::~LockFile() {
+    if (fd_ >= 0) ::close(fd_);
 }
 
 OutputFolder::~OutputFolder() {

@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "content_hash.hpp"
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/input_file.hpp"
 #include "scarasim/io/ini_keys.hpp"
@@ -406,6 +407,10 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
     task.file = file;
     task.name = name_from_file(stem_of(file));
     Reader r(file, task);
+    if (const ConfigNode* sweep = root.find("sweep"))  // a sweep is read by io/sweep, its variants here
+        throw InputError("sweep", "this file is a sweep: it stands for many tasks; run them with 'scarasim batch " + file +
+                                      "' (and check them all with 'scarasim check " + file + "')",
+                         file, sweep->key_line > 0 ? sweep->key_line : sweep->line);
     r.keys(root, "", {"name", "robot", "start", "motion", "simulate", "output"});
     if (auto* v = root.find("name")) {
         task.name = r.text(*v, "name");
@@ -450,12 +455,12 @@ Task task_from_tree(const ConfigNode& root, const std::string& file) {
     if (task.simulate.initial_q && !within_joint_limits(RobotModel(task.robot), *task.simulate.initial_q))
         throw InputError("simulate.initial.q", "the initial joint angles are outside the joint limits", file,
                          task.line_of("simulate.initial.q"));
+    task.hash = content_hash::task_hash(root, task.name);
     return task;
 }
 
-Task parse_task(const std::string& text, const std::string& file, TaskFormat format) {
+Task task_from_tree(const ConfigNode& root, const std::string& file, TaskFormat format) {
     // The readers' own errors name keys as the file writes them; the task's, by the YAML layout.
-    const ConfigNode root = format == TaskFormat::yaml ? parse_yaml(text, file) : parse_ini(text, file);
     try {
         Task task = task_from_tree(root, file);
         task.format = format;
@@ -464,6 +469,16 @@ Task parse_task(const std::string& text, const std::string& file, TaskFormat for
         if (format == TaskFormat::yaml) throw;
         throw InputError(ini_key_of(e.key(), root), e.message(), e.file(), e.line());
     }
+}
+
+Task parse_task(const std::string& text, const std::string& file, TaskFormat format) {
+    const ConfigNode root = format == TaskFormat::yaml ? parse_yaml(text, file) : parse_ini(text, file);
+    return task_from_tree(root, file, format);
+}
+
+ConfigNode read_task_tree(const std::string& path, TaskFormat format) {
+    const std::string text = read_input_file(path, "task file", kMaxTaskFileBytes);
+    return format == TaskFormat::yaml ? parse_yaml(text, path) : parse_ini(text, path);
 }
 
 Task load_task(const std::string& path) {

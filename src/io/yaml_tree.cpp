@@ -258,6 +258,7 @@ private:
             return;
         }
         if (node.line == 0 || null) node.line = parent.key_line;
+        node.key_line = parent.key_line;
         parent.node.entries.emplace_back(std::move(parent.key), std::move(node));
         parent.have_key = false;
         parent.key.clear();

@@ -26,6 +26,7 @@ struct ConfigNode {
     Kind kind = Kind::scalar;
     std::string value;  ///< scalar text
     int line = 0;       ///< 1-based line in the file, 0 unknown
+    int key_line = 0;   ///< YAML: the line of the map key whose value this is (0: none or unknown)
     std::vector<ConfigNode> items;                            ///< list elements
     std::vector<std::pair<std::string, ConfigNode>> entries;  ///< map entries, in file order
     std::string section;  ///< INI only: the section a map was read from as written ("motion.10"), else empty

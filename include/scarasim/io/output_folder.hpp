@@ -20,11 +20,14 @@ class OutputFolder {
 public:
     /// Whether to wait for another process that holds the folder, or fail at once (OutputError).
     enum class Wait { yes, no };
+    /// An exclusive hold (a run, a batch, a merge) or a shared one: the shards of one sharded batch hold
+    /// their common folder together, and keep every exclusive holder out meanwhile.
+    enum class Access { exclusive, shared };
 
     /// Creates the folder (and its parents) if missing and locks it: flock on the folder itself, held
     /// until destruction. InputError when `path` exists and is not a folder; OutputError when it cannot
     /// be created or, with Wait::no, is held by another process. While waiting, one line on `notices`.
-    OutputFolder(std::string path, Wait wait, std::ostream* notices);
+    OutputFolder(std::string path, Wait wait, std::ostream* notices, Access access = Access::exclusive);
     ~OutputFolder();
     OutputFolder(const OutputFolder&) = delete;
     OutputFolder& operator=(const OutputFolder&) = delete;
@@ -46,6 +49,20 @@ private:
     std::string path_;
     int fd_ = -1;       ///< the folder, open and locked
     int lock_fd_ = -1;  ///< .scarasim.lock, only where the file system cannot lock a folder (NFS)
+};
+
+/// An exclusive lock on a (hidden, empty) lock file, created if missing and left in place: what a shard
+/// of a sharded batch holds so that no second process runs the same shard into the same folder. Never
+/// waits: OutputError ("... is in use by another scarasim process (pid N)") when another holds it.
+class LockFile {
+public:
+    explicit LockFile(const std::string& path);
+    ~LockFile();
+    LockFile(const LockFile&) = delete;
+    LockFile& operator=(const LockFile&) = delete;
+
+private:
+    int fd_ = -1;
 };
 
 }  // namespace scarasim

@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scarasim/core/error.hpp"
@@ -40,6 +41,14 @@ struct OutputSpec {
     bool plots = true;
 };
 
+/// Where a task stands in the sweep it is a variant of (io/sweep).
+struct SweepPoint {
+    size_t variant = 0;  ///< 1-based: the k of its name <name>-<k>
+    size_t count = 0;    ///< the sweep's number of variants
+    /// Each swept key as the file writes it ("motion[0].speed") with this variant's value, as text.
+    std::vector<std::pair<std::string, std::string>> values;
+};
+
 struct Task {
     std::string name = "task";
     std::string file;   ///< the task file it was read from ("" when built in code)
@@ -51,6 +60,10 @@ struct Task {
     SimulateSpec simulate;
     OutputSpec output;
     std::map<std::string, int> lines;  ///< key ("motion[2].to") -> line in the file
+    /// SHA-256 (64 hex digits) of what the task is: its tree as read, in canonical form (map keys sorted,
+    /// values as written; no comments, layout or lines), and its name. "" for a task built in code.
+    std::string hash;
+    std::optional<SweepPoint> sweep;  ///< set for a variant of a sweep
 
     /// Line of `key` or of its nearest ancestor ("motion[2].to" -> "motion[2]" -> "motion"); 0 if unknown.
     int line_of(const std::string& key) const;
