@@ -471,6 +471,40 @@ TEST_F(Csv, CrlfTrailingAndEmptyCellsAndQuotedText) {
     EXPECT_EQ(a.columns, b.columns);
 }
 
+// A long file is formatted by a second thread: the same bytes as one written in this thread, and a write
+// error of that thread reaches the caller.
+TEST_F(Csv, APipelinedFileHasTheSameBytes) {
+    const size_t rows = 3 * CsvWriter::kPipelinedRows;
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1e3, 1e3);
+    std::vector<std::vector<double>> data(rows, std::vector<double>(5));
+    for (auto& row : data)
+        for (double& v : row) v = u(rng);
+    data[17][2] = std::numeric_limits<double>::quiet_NaN();  // an empty cell
+    auto write_file = [&](const std::string& name, size_t expected) {
+        CsvWriter w((dir / name).string(), {"a", "b", "c", "d", "e"}, expected);
+        for (const auto& row : data) w.row(row);
+        w.commit();
+    };
+    write_file("direct.csv", 0);
+    write_file("pipelined.csv", rows);
+    EXPECT_TRUE(slurp(dir / "direct.csv") == slurp(dir / "pipelined.csv"));
+    EXPECT_EQ(listing(dir), (std::set<std::string>{"direct.csv", "pipelined.csv"}));
+    try {
+        CsvWriter w("/dev/full", {"a", "b", "c", "d", "e"}, rows);
+        for (const auto& row : data) w.row(row);
+        w.commit();
+        FAIL() << "wrote to /dev/full";
+    } catch (const OutputError& e) {
+        EXPECT_NE(std::string(e.what()).find("disk full"), std::string::npos) << e.what();
+    }
+    {  // abandoned half-way (an exception elsewhere): the thread ends, no temporary stays
+        CsvWriter w((dir / "abandoned.csv").string(), {"a", "b", "c", "d", "e"}, rows);
+        for (size_t k = 0; k < rows / 2; ++k) w.row(data[k]);
+    }
+    EXPECT_EQ(listing(dir), (std::set<std::string>{"direct.csv", "pipelined.csv"}));
+}
+
 TEST_F(Csv, WriterRefusesARowOfTheWrongWidth) {
     CsvWriter w((dir / "w.csv").string(), {"a", "b"});
     EXPECT_THROW(w.row({1.0}), std::logic_error);

@@ -61,9 +61,10 @@ std::string fmt(double v, int digits) {
     return out.str();
 }
 
-PlanCsv::PlanCsv(const std::string& path, const RobotModel& model)
+PlanCsv::PlanCsv(const std::string& path, const RobotModel& model, size_t expected_rows)
     : model_(model),
-      csv_(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j", "reachable"}) {}
+      csv_(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j", "reachable"},
+           expected_rows) {}
 
 void PlanCsv::row(const PlanRow& r) {
     constexpr double empty = std::numeric_limits<double>::quiet_NaN();
@@ -88,7 +89,8 @@ std::vector<std::string> sim_columns(bool with_reference) {
 }
 }  // namespace
 
-SimCsv::SimCsv(const std::string& path, bool with_reference) : with_reference_(with_reference), csv_(path, sim_columns(with_reference)) {}
+SimCsv::SimCsv(const std::string& path, bool with_reference, size_t expected_rows)
+    : with_reference_(with_reference), csv_(path, sim_columns(with_reference), expected_rows) {}
 
 void SimCsv::row(const SimRow& r) {
     if (with_reference_)

@@ -8,15 +8,19 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstring>
 #include <deque>
+#include <exception>
 #include <iostream>
 #include <limits>
+#include <mutex>
 #include <optional>
-#include <string_view>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
+#include <thread>
 
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/input_file.hpp"
@@ -286,25 +290,138 @@ void AtomicFile::publish(const std::string& finished, const std::string& path) {
     ::unlink(finished.c_str());
 }
 
-CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns)
+namespace {
+
+// Appends rows of `columns` doubles in CSV: shortest round-trip form, NaN as an empty cell.
+void format_rows(const double* values, size_t rows, size_t columns, std::string& out) {
+    char buffer[32];
+    for (size_t r = 0; r < rows; ++r, values += columns) {
+        for (size_t i = 0; i < columns; ++i) {
+            if (i) out += ',';
+            if (std::isnan(values[i])) continue;  // an empty cell: not computed
+            const auto result = std::to_chars(buffer, buffer + sizeof buffer, values[i]);
+            out.append(buffer, result.ptr);
+        }
+        out += '\n';
+    }
+}
+
+constexpr size_t kChunkRows = 4096;  // rows handed to the writing thread at once
+constexpr size_t kChunksInFlight = 4;
+
+}  // namespace
+
+// The second thread: it formats and writes the chunks in order, and recycles them.
+struct CsvWriter::Pipeline {
+    AtomicFile& file;
+    size_t columns;
+    std::mutex mutex;
+    std::condition_variable changed;
+    std::deque<std::vector<double>> full;  // waiting to be written, in row order
+    std::vector<std::vector<double>> spare;
+    std::vector<double> filling;           // the producer's chunk
+    bool closing = false;
+    std::exception_ptr failure;
+    std::thread writer;
+
+    Pipeline(AtomicFile& f, size_t n) : file(f), columns(n) {
+        filling.reserve(kChunkRows * n);
+        writer = std::thread([this] { run(); });
+    }
+    ~Pipeline() {
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            closing = true;
+        }
+        changed.notify_all();
+        if (writer.joinable()) writer.join();
+    }
+
+    void run() {
+        std::string text;
+        text.reserve(kChunkRows * columns * 24);
+        for (;;) {
+            std::vector<double> chunk;
+            {
+                std::unique_lock<std::mutex> lock(mutex);
+                changed.wait(lock, [&] { return !full.empty() || closing; });
+                if (full.empty()) return;
+                chunk = std::move(full.front());
+                full.pop_front();
+            }
+            changed.notify_all();  // room in the queue
+            if (!failure) {
+                try {
+                    text.clear();
+                    format_rows(chunk.data(), chunk.size() / columns, columns, text);
+                    file.write(text.data(), text.size());
+                } catch (...) {
+                    std::lock_guard<std::mutex> lock(mutex);
+                    failure = std::current_exception();
+                }
+            }
+            chunk.clear();
+            std::lock_guard<std::mutex> lock(mutex);
+            spare.push_back(std::move(chunk));
+        }
+    }
+
+    void rethrow_failure() {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (failure) std::rethrow_exception(failure);
+    }
+
+    // Hands the filled chunk over (waiting while the queue is full) and takes a spare one.
+    void hand_over() {
+        std::unique_lock<std::mutex> lock(mutex);
+        changed.wait(lock, [&] { return full.size() < kChunksInFlight || failure; });
+        if (failure) std::rethrow_exception(failure);
+        full.push_back(std::move(filling));
+        if (!spare.empty()) {
+            filling = std::move(spare.back());
+            spare.pop_back();
+        } else {
+            filling = std::vector<double>();
+            filling.reserve(kChunkRows * columns);
+        }
+        lock.unlock();
+        changed.notify_all();
+    }
+
+    // Everything written (or a failure): the thread is done.
+    void finish() {
+        if (!filling.empty()) hand_over();
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            closing = true;
+        }
+        changed.notify_all();
+        writer.join();
+        rethrow_failure();
+    }
+};
+
+CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns, size_t expected_rows)
     : file_(path), columns_(columns.size()) {
     pending_.reserve(kBlock + 4096);
     for (size_t i = 0; i < columns.size(); ++i) (pending_ += i ? "," : "") += columns[i];
     pending_ += '\n';
+    if (expected_rows > kPipelinedRows && columns_ > 0) {
+        flush();  // the header, before the thread writes
+        pipeline_ = std::make_unique<Pipeline>(file_, columns_);
+    }
 }
 
-void CsvWriter::row(std::initializer_list<double> values) { row(std::vector<double>(values)); }
+CsvWriter::~CsvWriter() = default;
 
-void CsvWriter::row(const std::vector<double>& values) {
-    if (values.size() != columns_) throw std::logic_error("CSV row has the wrong number of values");
-    char buffer[32];
-    for (size_t i = 0; i < values.size(); ++i) {
-        if (i) pending_ += ',';
-        if (std::isnan(values[i])) continue;  // an empty cell: not computed
-        const auto r = std::to_chars(buffer, buffer + sizeof buffer, values[i]);
-        pending_.append(buffer, r.ptr);
+void CsvWriter::row(const double* values, size_t count) {
+    if (count != columns_) throw std::logic_error("CSV row has the wrong number of values");
+    if (pipeline_) {
+        pipeline_->filling.insert(pipeline_->filling.end(), values, values + count);
+        if (pipeline_->filling.size() >= kChunkRows * columns_) pipeline_->hand_over();
+        return;
     }
-    pending_ += '\n';
+    format_rows(values, 1, columns_, pending_);
     if (pending_.size() >= kBlock) flush();
 }
 
@@ -314,7 +431,12 @@ void CsvWriter::flush() {
 }
 
 void CsvWriter::commit() {
-    flush();
+    if (pipeline_) {
+        pipeline_->finish();
+        pipeline_.reset();
+    } else {
+        flush();
+    }
     file_.commit();
 }
 

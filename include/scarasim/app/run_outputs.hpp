@@ -18,7 +18,7 @@ namespace scarasim {
 /// point within its joint limits, else 0.
 class PlanCsv {
 public:
-    PlanCsv(const std::string& path, const RobotModel& model);
+    PlanCsv(const std::string& path, const RobotModel& model, size_t expected_rows = 0);
     void row(const PlanRow& row);
     void commit();
 
@@ -31,7 +31,7 @@ private:
 /// energy and, with a planned reference, q1_ref,q2_ref,x_ref,y_ref,e_xy.
 class SimCsv {
 public:
-    SimCsv(const std::string& path, bool with_reference);
+    SimCsv(const std::string& path, bool with_reference, size_t expected_rows = 0);
     void row(const SimRow& row);
     void commit();
 

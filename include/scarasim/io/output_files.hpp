@@ -7,6 +7,7 @@
 
 #include <fstream>
 #include <initializer_list>
+#include <memory>
 #include <map>
 #include <optional>
 #include <ostream>
@@ -88,18 +89,32 @@ private:
 };
 
 /// CSV with a header line and rows of doubles; a NaN is written as an empty cell (not computed).
+/// A long file (more than kPipelinedRows expected) is formatted and written by a second thread while the
+/// rows are produced (the numbers' shortest form is most of a row's cost): rows go to it in chunks
+/// through a queue of at most a few, so memory stays bounded; the bytes are the same either way.
 class CsvWriter {
 public:
-    CsvWriter(const std::string& path, const std::vector<std::string>& columns);
-    void row(const std::vector<double>& values);
-    void row(std::initializer_list<double> values);
+    static constexpr size_t kPipelinedRows = 20000;
+
+    /// `expected_rows`: about how many rows will come (0: unknown, written in this thread).
+    CsvWriter(const std::string& path, const std::vector<std::string>& columns, size_t expected_rows = 0);
+    ~CsvWriter();
+    CsvWriter(const CsvWriter&) = delete;
+    CsvWriter& operator=(const CsvWriter&) = delete;
+    void row(const double* values, size_t count);
+    void row(const std::vector<double>& values) { row(values.data(), values.size()); }
+    void row(std::initializer_list<double> values) { row(values.begin(), values.size()); }
+    /// Writes what is left and renames the file into place; throws OutputError on a write error (a
+    /// write error of the second thread shows here, or at the next row()).
     void commit();
 
 private:
+    struct Pipeline;
     void flush();
     AtomicFile file_;
     size_t columns_;
     std::string pending_;  ///< rows not yet handed to the file, in blocks of ~64 KB
+    std::unique_ptr<Pipeline> pipeline_;
 };
 
 /// Minimal JSON writer: objects, arrays, strings (escaped), numbers (shortest form; non-finite as null).
