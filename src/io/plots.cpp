@@ -270,12 +270,8 @@ struct Renderer {
         envelope_data(s, *in.model);
         const PlotData* d = in.data;
         if (has_plan()) {
-            s << "$plan << EOD\n";
-            for (const auto& row : d->plan) {
-                for (size_t c = 0; c < row.size(); ++c) s << (c ? " " : "") << Num{row[c]};
-                s << '\n';
-            }
-            s << "EOD\n$unreachable << EOD\n";
+            block("$plan", d->plan);
+            s << "$unreachable << EOD\n";
             for (const Vec2& p : d->unreachable) s << Num{p.x()} << ' ' << Num{p.y()} << '\n';
             if (d->unreachable.empty()) s << "NaN NaN\n";
             s << "EOD\n$targets << EOD\n";
@@ -285,14 +281,7 @@ struct Renderer {
             }
             s << "EOD\n";
         }
-        if (has_sim()) {
-            s << "$sim << EOD\n";
-            for (const auto& row : d->sim) {
-                for (size_t c = 0; c < row.size(); ++c) s << (c ? " " : "") << Num{row[c]};
-                s << '\n';
-            }
-            s << "EOD\n";
-        }
+        if (has_sim()) block("$sim", d->sim);
         // The arm at evenly spaced instants: base, elbow, tip, blank line.
         s << "$arms << EOD\n";
         std::vector<Vec2> poses;
@@ -310,6 +299,17 @@ struct Renderer {
         }
         const Vec2 start = tip_position(*in.model, in.start_q);
         s << "EOD\n$start << EOD\n" << Num{start.x()} << ' ' << Num{start.y()} << "\nEOD\n";
+    }
+
+    // A gnuplot data block of rows of numbers.
+    template <typename Rows>
+    void block(const char* name, const Rows& rows) {
+        s << name << " << EOD\n";
+        for (const auto& row : rows) {
+            for (size_t c = 0; c < row.size(); ++c) s << (c ? " " : "") << Num{row[c]};
+            s << '\n';
+        }
+        s << "EOD\n";
     }
 
     bool has_plan() const { return in.data && in.trajectory && !in.data->plan.empty(); }
