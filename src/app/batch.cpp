@@ -1,22 +1,36 @@
 #include "scarasim/app/batch.hpp"
 
-#include <charconv>
-#include <string_view>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cerrno>
+#include <charconv>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
-#include <optional>
+#include <fstream>
+#include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
 #include <ostream>
 #include <set>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
+#include "scarasim/app/run.hpp"
 #include "scarasim/core/error.hpp"
+#include "scarasim/io/input_file.hpp"
+#include "scarasim/io/json_reader.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/io/output_folder.hpp"
-#include "scarasim/app/run.hpp"
+#include "scarasim/io/sweep.hpp"
 #include "scarasim/io/task_file.hpp"
+#include "scarasim/version.hpp"
 
 namespace scarasim {
 
@@ -34,13 +48,35 @@ void parse_shard(const std::string& text, BatchOptions& options) {
         throw InputError("--shard", "'" + text + "' is not i/N with 1 <= i <= N (e.g. 3/8)");
     options.shard_index = i;
     options.shard_count = n;
+    options.sharded = true;
+}
+
+std::string shard_file_name(int index, int count) {
+    return "batch." + std::to_string(index) + "-of-" + std::to_string(count) + ".csv";
 }
 
 namespace {
 
+std::string in_quotes(const std::string& path) { return "'" + path + "'"; }
+
+constexpr const char* kTaskList = "batch.tasks.csv";  // a sharded batch's tasks, written by every shard
+
+// One task of the batch, in the order of the unsharded run: a task file, a variant of a sweep, or a file
+// that could not be read (its row says why).
+struct Entry {
+    std::string file;
+    std::optional<Task> task;            // a task file's task
+    std::shared_ptr<const Sweep> sweep;  // or a sweep and the variant
+    size_t variant = 0;
+    std::string name, folder;
+    int load_exit_code = 0;  // != 0: the file could not be read
+    std::string load_error;
+};
+
 struct Outcome {
-    std::string name, file, status, error, folder, warnings;
+    std::string status, error, warnings;
     int exit_code = 0;
+    bool resumed = false;  // taken from an earlier complete run
     // Figures of a task that ran to the end; none (an empty cell) when it failed, was invalid or has no
     // such figure (no motion: no plan; no reference: no tracking error).
     std::optional<double> duration, peak_tau1, peak_tau2, max_e_xy;
@@ -60,107 +96,446 @@ std::string csv_text(const std::string& s) {
     return out + "\"";
 }
 
+// The cells of one line of a CSV file that csv_text wrote (quoted cells with "" for a quote).
+std::vector<std::string> split_csv_line(const std::string& line) {
+    std::vector<std::string> cells(1);
+    bool quoted = false;
+    for (size_t i = 0; i < line.size(); ++i) {
+        const char c = line[i];
+        if (quoted) {
+            if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') cells.back() += '"', ++i;
+            else if (c == '"') quoted = false;
+            else cells.back() += c;
+        } else if (c == '"') {
+            quoted = true;
+        } else if (c == ',') {
+            cells.emplace_back();
+        } else {
+            cells.back() += c;
+        }
+    }
+    return cells;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
+Outcome outcome_of_run(const RunResult& r) {
+    Outcome o;
+    o.exit_code = r.exit_code;
+    o.status = status_of(r.exit_code);
+    o.error = r.error;
+    if (r.exit_code == 0 && r.plan) {
+        o.duration = r.plan->metrics.duration;
+        o.peak_tau1 = r.plan->metrics.peak_tau[0];
+        o.peak_tau2 = r.plan->metrics.peak_tau[1];
+    }
+    if (r.exit_code == 0 && r.simulation && r.plan) o.max_e_xy = r.simulation->max_e_xy;
+    return o;
+}
+
+bool is_regular_file(const std::string& path) {
+    struct stat st {};
+    return ::stat(path.c_str(), &st) == 0 && S_ISREG(st.st_mode);
+}
+
+// The row of a complete earlier run of `task` in `folder` (its summary.json: the same task_hash and
+// scarasim version, the CSVs it names present, plots when they are asked for), or none.
+std::optional<Outcome> earlier_run(const std::filesystem::path& folder, const Task& task, bool plots) {
+    const std::string summary = (folder / "summary.json").string();
+    if (task.hash.empty() || !is_regular_file(summary)) return std::nullopt;
+    JsonValue j;
+    try {
+        j = parse_json(read_input_file(summary, "summary", 16u << 20), summary);
+    } catch (...) {
+        return std::nullopt;  // not a summary this version wrote: the task runs again
+    }
+    auto text = [&](const JsonValue* v) { return v && v->is_string() ? v->text : std::string(); };
+    const JsonValue* code = j.find("exit_code");
+    if (text(j.find("task_hash")) != task.hash || text(j.find("scarasim_version")) != kVersion || !code ||
+        !code->is_number() || (code->number != 0 && code->number != 1 && code->number != 2))
+        return std::nullopt;
+    const JsonValue* plan = j.find("plan");
+    const JsonValue* sim = j.find("simulation");
+    const JsonValue* plot = j.find("plots");
+    Outcome o;
+    o.exit_code = static_cast<int>(code->number);
+    if (o.exit_code != 2) {  // a run of bad input keeps no CSV
+        if (plan && plan->kind == JsonValue::Kind::object && !is_regular_file((folder / "plan.csv").string())) return std::nullopt;
+        if (sim && sim->kind == JsonValue::Kind::object && !is_regular_file((folder / "sim.csv").string())) return std::nullopt;
+    }
+    if (plots && o.exit_code != 2 && text(plot ? plot->find("status") : nullptr) == "disabled") return std::nullopt;
+    o.status = status_of(o.exit_code);
+    o.error = text(j.find("error"));
+    o.resumed = true;
+    auto number = [](const JsonValue* v) { return v && v->is_number() ? std::optional<double>(v->number) : std::nullopt; };
+    if (o.exit_code == 0 && plan && plan->kind == JsonValue::Kind::object) {
+        o.duration = number(plan->find("duration"));
+        const JsonValue* tau = plan->find("peak_tau");
+        if (tau && tau->kind == JsonValue::Kind::array && tau->items.size() == 2) {
+            o.peak_tau1 = number(&tau->items[0]);
+            o.peak_tau2 = number(&tau->items[1]);
+        }
+        if (sim && sim->kind == JsonValue::Kind::object) o.max_e_xy = number(sim->find("max_e_xy"));
+    }
+    return o;
+}
+
+// The tasks of the files, in order; swept keys in the order they first appear.
+struct BatchList {
+    std::vector<Entry> entries;
+    std::vector<std::string> swept_keys;
+};
+
+BatchList list_tasks(const std::vector<std::string>& files) {
+    BatchList list;
+    for (const std::string& file : files) {
+        try {
+            TaskFile tf = read_task_file(file);
+            if (tf.sweep) {
+                for (const SweepAxis& a : tf.sweep->axes())
+                    if (std::find(list.swept_keys.begin(), list.swept_keys.end(), a.key) == list.swept_keys.end())
+                        list.swept_keys.push_back(a.key);
+                for (size_t k = 0; k < tf.sweep->size(); ++k) {
+                    Entry e;
+                    e.file = file;
+                    e.sweep = tf.sweep;
+                    e.variant = k;
+                    e.name = tf.sweep->name(k);
+                    list.entries.push_back(std::move(e));
+                }
+            } else {
+                Entry e;
+                e.file = file;
+                e.name = tf.task->name;
+                e.task = std::move(tf.task);
+                list.entries.push_back(std::move(e));
+            }
+        } catch (...) {
+            const ErrorOutcome o = outcome_of(std::current_exception());
+            Entry e;
+            e.file = file;
+            e.name = file;
+            e.load_exit_code = o.exit_code;
+            e.load_error = o.message;
+            list.entries.push_back(std::move(e));
+        }
+    }
+    // One folder per task: name, name-2, name-3, ... skipping any already taken ("a-2" may be a name).
+    // Over the whole list, so that every shard of it names the same folders.
+    std::set<std::string> used;
+    for (Entry& e : list.entries) {
+        if (e.load_exit_code != 0) continue;
+        e.folder = e.name;
+        for (int n = 2; !used.insert(e.folder).second; ++n) e.folder = e.name + "-" + std::to_string(n);
+    }
+    return list;
+}
+
+std::string header_of(const BatchList& list) {
+    std::string h = "index,name,file,folder,";
+    for (const std::string& key : list.swept_keys) h += csv_text(key) + ",";
+    return h + "status,exit_code,duration,peak_tau1,peak_tau2,max_e_xy,error\n";
+}
+
+std::string row_of(const BatchList& list, size_t k, const Outcome& o) {
+    const Entry& e = list.entries[k];
+    std::string r = std::to_string(k) + ',' + csv_text(e.name) + ',' + csv_text(e.file) + ',' + csv_text(e.folder) + ',';
+    std::vector<size_t> at;
+    if (e.sweep) at = e.sweep->coordinates(e.variant);
+    for (const std::string& key : list.swept_keys) {
+        if (e.sweep)
+            for (size_t a = 0; a < e.sweep->axes().size(); ++a)
+                if (e.sweep->axes()[a].key == key) r += csv_text(e.sweep->axes()[a].texts[at[a]]);
+        r += ',';
+    }
+    r += std::string(o.status) + ',' + std::to_string(o.exit_code) + ',' + cell(o.duration) + ',' + cell(o.peak_tau1) + ',' +
+         cell(o.peak_tau2) + ',' + cell(o.max_e_xy) + ',' + csv_text(o.error) + '\n';
+    return r;
+}
+
+// batch.tasks.csv: every task of a sharded batch and the shard that runs it. Each shard writes it when
+// it is not there (a new name, linked into place: never replaced) and otherwise checks that it is the
+// same list, so that shards of different batches in one folder are refused rather than mixed.
+std::string task_list_text(const BatchList& list, int shards) {
+    std::string t = "index,name,folder,file,shard\n";
+    for (size_t k = 0; k < list.entries.size(); ++k) {
+        const Entry& e = list.entries[k];
+        t += std::to_string(k) + ',' + csv_text(e.name) + ',' + csv_text(e.folder) + ',' + csv_text(e.file) + ',' +
+             std::to_string(k % static_cast<size_t>(shards) + 1) + '/' + std::to_string(shards) + '\n';
+    }
+    return t;
+}
+
+void publish_task_list(const OutputFolder& folder, const std::string& text) {
+    const std::string path = folder.file(kTaskList);
+    auto differs = [&] {
+        std::string there;
+        try {
+            there = read_input_file(path, "task list", kMaxCsvFileBytes);
+        } catch (...) {
+            return true;
+        }
+        return there != text;
+    };
+    auto refuse = [&] {
+        return InputError("-o", printable(in_quotes(folder.path())) + " holds shards of another batch (its " + kTaskList +
+                                    " lists other tasks or another number of shards): give another folder, or remove "
+                                    "its batch.* files to start afresh");
+    };
+    if (is_regular_file(path)) {
+        if (differs()) throw refuse();
+        return;
+    }
+    const std::string temporary = temporary_name(folder.path(), kTaskList);
+    {
+        std::ofstream f(temporary, std::ios::binary);
+        f << text;
+        f.close();
+        if (!f) {
+            const int e = errno;
+            std::remove(temporary.c_str());
+            throw OutputError("cannot write " + in_quotes(path) + ": " + describe_write_error(e));
+        }
+    }
+    const int linked = ::link(temporary.c_str(), path.c_str());
+    const int e = errno;
+    std::remove(temporary.c_str());
+    if (linked != 0 && e != EEXIST) throw OutputError("cannot write " + in_quotes(path) + ": " + describe_write_error(e));
+    if (linked != 0 && differs()) throw refuse();  // another shard was first: the same list, or refused
+}
+
+// The progress line on a terminal: done/total, failures, an estimate of the time left.
+class Progress {
+public:
+    Progress(std::ostream& err, bool on, size_t total) : err_(err), on_(on), total_(total) {}
+
+    void task_done(const Outcome& o, const std::string& name) {
+        if (!on_) return;
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++done_;
+        if (o.exit_code != 0) ++failed_;
+        if (!o.resumed) ++ran_;
+        const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+        err_ << "\r[" << done_ << "/" << total_ << "] " << failed_ << " failed";
+        if (done_ < total_ && ran_ > 0) {
+            const double left = elapsed / static_cast<double>(ran_) * static_cast<double>(total_ - done_);
+            err_ << ", ETA " << (left < 90 ? format_significant(std::max(1.0, std::round(left)), 3) + " s"
+                                           : format_significant(std::round(left / 60), 4) + " min");
+        }
+        err_ << ": " << o.status << " " << printable(name) << "\033[K" << std::flush;
+    }
+    void finish() {
+        if (on_ && done_ > 0) err_ << "\n";
+    }
+
+private:
+    std::ostream& err_;
+    bool on_;
+    size_t total_, done_ = 0, failed_ = 0, ran_ = 0;
+    std::mutex mutex_;
+    std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
 }  // namespace
 
 int run_batch(const std::vector<std::string>& files, const BatchOptions& options, std::ostream& out, std::ostream& err) {
+    // Read first (serially: cheap), so that the whole list, its folder names and columns are known.
+    const BatchList list = list_tasks(files);
+    const size_t shards = static_cast<size_t>(options.shard_count);
     std::vector<size_t> mine;
-    for (size_t k = 0; k < files.size(); ++k)
-        if (static_cast<int>(k % static_cast<size_t>(options.shard_count)) == options.shard_index - 1) mine.push_back(k);
-    // The batch holds its folder from start to end (a second batch into it waits) and, inside, each
-    // task's folder while that task runs, without waiting: a process only ever waits holding no lock,
-    // so no two can wait for each other. batch.csv goes first and is written last, like summary.json.
-    OutputFolder folder(options.output_dir, OutputFolder::Wait::yes, &err);
-    folder.clear({"batch.csv"});
+    for (size_t k = 0; k < list.entries.size(); ++k)
+        if (static_cast<int>(k % shards) == options.shard_index - 1) mine.push_back(k);
 
-    // Load first (serially: cheap), so that folder names are known and unique.
-    std::vector<Outcome> outcomes(mine.size());
-    std::vector<std::optional<Task>> tasks(mine.size());
-    std::set<std::string> used;
-    for (size_t i = 0; i < mine.size(); ++i) {
-        Outcome& o = outcomes[i];
-        o.file = files[mine[i]];
-        try {
-            tasks[i] = load_task(o.file);
-            o.name = tasks[i]->name;
-        } catch (...) {
-            const ErrorOutcome e = outcome_of(std::current_exception());
-            o.name = o.file;
-            o.status = e.status;
-            o.exit_code = e.exit_code;
-            o.error = e.message;
-            continue;
-        }
-        // One folder per task: name, name-2, name-3, ... skipping any already taken ("a-2" may be a name).
-        o.folder = o.name;
-        for (int n = 2; !used.insert(o.folder).second; ++n) o.folder = o.name + "-" + std::to_string(n);
+    // The batch holds its folder from start to end (a second batch into it waits; the shards of one
+    // batch hold it together, each with a lock of its own shard) and, inside, each task's folder while
+    // that task runs, without waiting: a process only ever waits holding no lock, so no two can wait for
+    // each other. The results file goes first and is written last, like summary.json.
+    OutputFolder folder(options.output_dir, OutputFolder::Wait::yes, &err,
+                        options.sharded ? OutputFolder::Access::shared : OutputFolder::Access::exclusive);
+    const std::string results = options.sharded ? shard_file_name(options.shard_index, options.shard_count) : "batch.csv";
+    std::optional<LockFile> shard_lock;
+    if (options.sharded) {
+        shard_lock.emplace(folder.file("." + results.substr(0, results.size() - 4) + ".lock"));
+        folder.clear({results});
+        publish_task_list(folder, task_list_text(list, options.shard_count));
+    } else {
+        folder.clear({results});
     }
 
-    std::atomic<size_t> next{0}, finished{0};
-    std::mutex progress_mutex;
+    std::vector<Outcome> outcomes(mine.size());
+    std::atomic<size_t> next{0};
+    Progress progress(err, options.progress, mine.size());
     auto worker = [&] {
         for (size_t i = next++; i < mine.size(); i = next++) {
+            const Entry& e = list.entries[mine[i]];
             Outcome& o = outcomes[i];
-            if (tasks[i]) {
-                RunOptions ro;
-                ro.output_dir = (std::filesystem::path(options.output_dir) / o.folder).string();
-                ro.plots = options.plots;
-                ro.quiet = true;
-                ro.wait_for_folder = false;
+            if (e.load_exit_code != 0) {
+                o.exit_code = e.load_exit_code;
+                o.status = status_of(e.load_exit_code);
+                o.error = e.load_error;
+            } else {
                 std::ostringstream log, warnings;
-                ro.warnings = &warnings;
                 try {
-                    const RunResult r = run_task(*tasks[i], ro, log);
-                    o.exit_code = r.exit_code;
-                    o.status = status_of(r.exit_code);
-                    o.error = r.error;
-                    if (r.exit_code == 0 && r.plan) {
-                        o.duration = r.plan->metrics.duration;
-                        o.peak_tau1 = r.plan->metrics.peak_tau[0];
-                        o.peak_tau2 = r.plan->metrics.peak_tau[1];
+                    const Task task = e.sweep ? e.sweep->task(e.variant) : *e.task;
+                    const std::filesystem::path dir = std::filesystem::path(options.output_dir) / e.folder;
+                    std::optional<Outcome> earlier;
+                    if (options.resume) earlier = earlier_run(dir, task, options.plots);
+                    if (earlier) {
+                        o = *earlier;
+                    } else {
+                        RunOptions ro;
+                        ro.output_dir = dir.string();
+                        ro.plots = options.plots;
+                        ro.quiet = true;
+                        ro.wait_for_folder = false;
+                        ro.warnings = &warnings;
+                        o = outcome_of_run(run_task(task, ro, log));
                     }
-                    if (r.exit_code == 0 && r.simulation && r.plan) o.max_e_xy = r.simulation->max_e_xy;
                 } catch (...) {
-                    const ErrorOutcome e = outcome_of(std::current_exception());
-                    o.status = e.status;
-                    o.exit_code = e.exit_code;
-                    o.error = e.message;
+                    const ErrorOutcome x = outcome_of(std::current_exception());
+                    o.status = x.status;
+                    o.exit_code = x.exit_code;
+                    o.error = x.message;
                 }
                 o.warnings = warnings.str();
             }
-            const size_t done = ++finished;
-            if (options.progress) {
-                std::lock_guard<std::mutex> lock(progress_mutex);
-                err << "\r[" << done << "/" << mine.size() << "] " << o.status << " " << o.name << "\033[K" << std::flush;
-            }
+            progress.task_done(o, e.name);
         }
     };
     std::vector<std::thread> pool;
     const int jobs = std::max(1, std::min<int>(options.jobs, static_cast<int>(std::max<size_t>(1, mine.size()))));
     for (int j = 0; j < jobs; ++j) pool.emplace_back(worker);
     for (auto& t : pool) t.join();
-    if (options.progress && !mine.empty()) err << "\n";
+    progress.finish();
 
-    AtomicFile csv(folder.file("batch.csv"));
-    csv.stream() << "index,name,file,folder,status,exit_code,duration,peak_tau1,peak_tau2,max_e_xy,error\n";
+    AtomicFile csv(folder.file(results));
+    csv.stream() << header_of(list);
     int worst = 0, failed = 0;
+    size_t resumed = 0;
     for (size_t i = 0; i < mine.size(); ++i) {
         const Outcome& o = outcomes[i];
-        csv.stream() << mine[i] << ',' << csv_text(o.name) << ',' << csv_text(o.file) << ',' << csv_text(o.folder) << ','
-                     << o.status << ',' << o.exit_code << ',' << cell(o.duration) << ',' << cell(o.peak_tau1) << ','
-                     << cell(o.peak_tau2) << ',' << cell(o.max_e_xy) << ',' << csv_text(o.error) << '\n';
+        const Entry& e = list.entries[mine[i]];
+        csv.stream() << row_of(list, mine[i], o);
         std::istringstream warnings(o.warnings);  // "scarasim: warning: ..." of the task, named by its file
         for (std::string line; std::getline(warnings, line);)
-            err << "scarasim batch: " << printable(o.file) << ": " << printable(line.rfind("scarasim: ", 0) == 0 ? line.substr(10) : line) << "\n";
+            err << "scarasim batch: " << printable(e.file) << ": " << printable(line.rfind("scarasim: ", 0) == 0 ? line.substr(10) : line) << "\n";
         if (o.exit_code != 0) {
             ++failed;
-            err << "scarasim batch: " << printable(o.file) << ": " << printable(o.error) << "\n";
+            err << "scarasim batch: " << printable(e.sweep ? e.file + " (" + e.name + ")" : e.file) << ": " << printable(o.error) << "\n";
         }
+        resumed += o.resumed;
         worst = std::max(worst, o.exit_code);
     }
     csv.commit();
     out << mine.size() - static_cast<size_t>(failed) << " of " << mine.size() << " tasks ok";
-    if (options.shard_count > 1) out << " (shard " << options.shard_index << "/" << options.shard_count << ")";
-    out << "; results in " << folder.file("batch.csv") << "\n";
+    if (options.sharded) out << " (shard " << options.shard_index << "/" << options.shard_count << ")";
+    if (options.resume) out << ", " << resumed << " from earlier runs";
+    out << "; results in " << folder.file(results) << "\n";
+    return worst;
+}
+
+int merge_batch(const std::string& dir, std::ostream& out, std::ostream& err) {
+    OutputFolder folder(dir, OutputFolder::Wait::yes, &err);
+    const std::string list_path = folder.file(kTaskList);
+    if (!is_regular_file(list_path))
+        throw InputError("--merge", printable(in_quotes(dir)) + " holds no sharded batch: no " + kTaskList +
+                                        " (batch --shard i/N -o " + printable(dir) + " writes it)");
+    // The tasks and their shards.
+    const std::vector<std::string> listed = lines_of(read_input_file(list_path, "task list", kMaxCsvFileBytes));
+    if (listed.empty() || listed[0] != "index,name,folder,file,shard")
+        throw InputError("--merge", printable(in_quotes(list_path)) + " is not a task list of scarasim batch", list_path, 1);
+    struct Listed {
+        std::string name_cell;
+        int shard = 0;
+    };
+    std::vector<Listed> tasks;
+    int count = 0;
+    for (size_t l = 1; l < listed.size(); ++l) {
+        const std::vector<std::string> cells = split_csv_line(listed[l]);
+        int i = 0, n = 0;
+        const std::string& s = cells.back();
+        const size_t slash = s.find('/');
+        if (cells.size() < 5 || cells[0] != std::to_string(tasks.size()) || slash == std::string::npos ||
+            std::from_chars(s.data(), s.data() + slash, i).ec != std::errc() ||
+            std::from_chars(s.data() + slash + 1, s.data() + s.size(), n).ec != std::errc() || i < 1 || i > n ||
+            (count && n != count))
+            throw InputError("--merge", "not a task list of scarasim batch", list_path, static_cast<int>(l + 1));
+        count = n;
+        tasks.push_back({csv_text(cells[1]), i});
+    }
+    folder.clear({"batch.csv"});
+
+    std::string header;
+    std::map<size_t, std::string> rows;
+    std::vector<int> missing;
+    for (int s = 1; s <= count; ++s) {
+        const std::string name = shard_file_name(s, count);
+        const std::string path = folder.file(name);
+        if (!is_regular_file(path)) {
+            missing.push_back(s);
+            continue;
+        }
+        const std::vector<std::string> lines = lines_of(read_input_file(path, "shard results", kMaxCsvFileBytes));
+        if (lines.empty() || (!header.empty() && lines[0] != header) || lines[0].rfind("index,name,file,folder,", 0) != 0)
+            throw InputError("--merge", "not the results of a shard of this batch (its header differs)", path, 1);
+        header = lines[0];
+        std::set<size_t> expected;
+        for (size_t k = 0; k < tasks.size(); ++k)
+            if (tasks[k].shard == s) expected.insert(k);
+        for (size_t l = 1; l < lines.size(); ++l) {
+            const std::vector<std::string> cells = split_csv_line(lines[l]);
+            size_t k = 0;
+            const auto [end, ec] = std::from_chars(cells[0].data(), cells[0].data() + cells[0].size(), k);
+            if (ec != std::errc() || end != cells[0].data() + cells[0].size() || !expected.count(k) || rows.count(k) ||
+                cells.size() < 2 || csv_text(cells[1]) != tasks[k].name_cell)
+                throw InputError("--merge", "not a row of shard " + std::to_string(s) + " of this batch (" + kTaskList + ")", path,
+                                 static_cast<int>(l + 1));
+            rows[k] = lines[l];
+            expected.erase(k);
+        }
+        if (!expected.empty())
+            throw InputError("--merge", "lacks " + std::to_string(expected.size()) + " of its tasks (" + kTaskList + ")", path, 0);
+    }
+    if (!missing.empty()) {
+        size_t absent = 0;
+        for (int s : missing) {
+            std::string names;
+            size_t n = 0;
+            for (size_t k = 0; k < tasks.size(); ++k)
+                if (tasks[k].shard == s) {
+                    if (n < 20) names += (n ? ", " : "") + std::to_string(k) + " " + tasks[k].name_cell;
+                    ++n;
+                }
+            absent += n;
+            err << "scarasim batch --merge: shard " << s << " of " << count << " is missing (no " << shard_file_name(s, count)
+                << "): " << n << " task" << (n == 1 ? "" : "s") << " absent" << (n ? ": " + printable(names) : std::string())
+                << (n > 20 ? ", ... (" + std::to_string(n - 20) + " more)" : std::string()) << "\n";
+        }
+        err << "scarasim: failed: " << missing.size() << " of " << count << " shards missing in " << printable(in_quotes(dir))
+            << " (" << absent << " of " << tasks.size() << " tasks); no batch.csv written\n";
+        return 1;
+    }
+    // The exit code of each row, as the unsharded batch's.
+    const std::vector<std::string> columns = split_csv_line(header);
+    const size_t code_column = static_cast<size_t>(std::find(columns.begin(), columns.end(), "exit_code") - columns.begin());
+    AtomicFile csv(folder.file("batch.csv"));
+    csv.stream() << header << "\n";
+    int worst = 0;
+    size_t ok = 0;
+    for (const auto& [k, line] : rows) {
+        csv.stream() << line << "\n";
+        const std::vector<std::string> cells = split_csv_line(line);
+        const int code = code_column < cells.size() ? std::atoi(cells[code_column].c_str()) : 2;
+        worst = std::max(worst, code);
+        ok += code == 0;
+    }
+    csv.commit();
+    out << ok << " of " << rows.size() << " tasks ok (" << count << " shards merged); results in " << folder.file("batch.csv") << "\n";
     return worst;
 }
 

@@ -113,6 +113,16 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
         .value("status", result.status())
         .value("exit_code", result.exit_code);
     if (!result.error.empty()) j.value("error", result.error);
+    // What batch --resume compares: the task's content (its tree in canonical form, and its name).
+    if (!task.hash.empty()) j.value("task_hash", task.hash);
+    if (task.sweep) {
+        j.begin_object("sweep")
+            .value("variant", static_cast<long>(task.sweep->variant))
+            .value("variants", static_cast<long>(task.sweep->count))
+            .begin_object("values");
+        for (const auto& [key, text] : task.sweep->values) j.value(key, text);
+        j.end_object().end_object();
+    }
     j.value("units", "SI; angles in rad");
     write_robot(j, task.robot);
     if (result.plan) {

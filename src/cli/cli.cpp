@@ -9,6 +9,7 @@
 #include <iostream>
 #include <ostream>
 #include <string>
+#include <sstream>
 #include <string_view>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "scarasim/io/plots.hpp"
 #include "scarasim/model/presets.hpp"
 #include "scarasim/app/run.hpp"
+#include "scarasim/io/sweep.hpp"
 #include "scarasim/io/task_file.hpp"
 #include "scarasim/version.hpp"
 #include "scarasim/model/workspace.hpp"
@@ -153,11 +155,31 @@ int command_run(const std::string& file, const RunOptions& options, std::ostream
 }
 
 int command_check(const std::string& file, std::ostream& out, std::ostream& err) {
-    const Task task = load_task(file);
-    const RunResult r = check_task(task, out);
-    if (r.exit_code != 0) err << "scarasim: failed: " << printable(r.error) << "\n";
-    else out << "ok: " << file << " is valid and its plan feasible\n";
-    return r.exit_code;
+    const TaskFile tf = read_task_file(file);  // a sweep: every variant is read and validated here
+    if (!tf.sweep) {
+        const RunResult r = check_task(*tf.task, out);
+        if (r.exit_code != 0) err << "scarasim: failed: " << printable(r.error) << "\n";
+        else out << "ok: " << file << " is valid and its plan feasible\n";
+        return r.exit_code;
+    }
+    // Each variant planned and judged; one line each, the reports of infeasible ones in full.
+    const Sweep& sweep = *tf.sweep;
+    int worst = 0;
+    size_t infeasible = 0;
+    for (size_t k = 0; k < sweep.size(); ++k) {
+        const Task task = sweep.task(k);
+        std::ostringstream report;
+        const RunResult r = check_task(task, report);
+        out << task.name << " (" << printable(sweep.describe(k)) << "): " << (r.exit_code == 0 ? "feasible" : "infeasible") << "\n";
+        if (r.exit_code != 0) {
+            ++infeasible;
+            err << "scarasim: failed: " << task.name << ": " << printable(r.error) << "\n";
+        }
+        worst = std::max(worst, r.exit_code);
+    }
+    if (worst == 0) out << "ok: " << file << " is a valid sweep of " << sweep.size() << " tasks, every plan feasible\n";
+    else out << file << ": a valid sweep of " << sweep.size() << " tasks, " << infeasible << " infeasible\n";
+    return worst;
 }
 
 int command_compare(const std::string& a, const std::string& b, double rtol, double atol, std::ostream& out,
@@ -368,8 +390,11 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     BatchOptions batch_options;
     std::string shard;
     bool batch_plots = false;
-    auto* batch = app.add_subcommand("batch", "run many tasks, in parallel, into one sub-folder each, with batch.csv");
-    batch->add_option("TASK", batch_files, "task files")->required();
+    std::string merge_dir;
+    auto* batch = app.add_subcommand("batch", "run many tasks (a sweep file: its variants), in parallel, into one sub-folder each, with batch.csv");
+    batch->add_option("TASK", batch_files, "task files (a file with a sweep stands for all its variants)");
+    batch->add_flag("--resume", batch_options.resume, "skip tasks whose sub-folder holds a complete run of the same task");
+    batch->add_option("--merge", merge_dir, "DIR: write DIR/batch.csv from the shards' batch.<i>-of-<N>.csv files");
     std::string batch_jobs;
     batch->add_option("-j,--jobs", batch_jobs, "tasks at once, 1 to 256 (default 1)");
     batch->add_option("-o,--output", batch_options.output_dir, "output folder (default out)");
@@ -377,6 +402,13 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     batch->add_flag("--plots", batch_plots, "write the PNGs of every task too");
     batch->callback([&] {
         action = [&] {
+            if (batch->count("--merge")) {
+                if (!batch_files.empty()) throw usage("batch --merge DIR takes no task files (the shards' list is in DIR)");
+                for (const char* o : {"--shard", "--resume", "-j", "-o", "--plots"})
+                    if (batch->count(o)) throw usage(std::string("batch --merge DIR takes no ") + o);
+                return merge_batch(merge_dir, out, err);
+            }
+            if (batch_files.empty()) throw usage("batch: give at least one task file (or --merge DIR)");
             if (!batch_jobs.empty()) batch_options.jobs = static_cast<int>(strict_integer("batch -j", batch_jobs, 1, 256));
             if (batch->count("--shard")) parse_shard(shard, batch_options);
             batch_options.plots = batch_plots;
@@ -453,6 +485,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         require_value(*run, "--output", run_options.output_dir);
         require_value(*batch, "--output", batch_options.output_dir);
         require_value(*batch, "--shard", shard);
+        require_value(*batch, "--merge", merge_dir);
         require_value(*envelope, "--output", env_png, true);
         require_value(*envelope, "--csv", env_csv, true);
         for (auto [command, choice] : {std::pair{fk, &fk_robot}, {ik, &ik_robot}, {envelope, &env_robot}}) {
