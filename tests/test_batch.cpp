@@ -125,7 +125,8 @@ TEST_F(ShardBatch, TheShardsCoverEveryTaskOnce) {
             o.jobs = 2;
             std::ostringstream out, err;
             ASSERT_EQ(run_batch(files, o, out, err), 0) << err.str();
-            const std::map<int, std::string> rows = rows_of(fs::path(o.output_dir) / "batch.csv");
+            const std::map<int, std::string> rows = rows_of(fs::path(o.output_dir) / shard_file_name(i, n));
+            EXPECT_FALSE(fs::exists(fs::path(o.output_dir) / "batch.csv")) << "a shard writes its own file only";
             std::set<std::string> folders;
             for (const auto& e : fs::directory_iterator(o.output_dir))
                 if (e.is_directory()) folders.insert(e.path().filename().string());
@@ -152,7 +153,7 @@ TEST_F(ShardBatch, TheShardsCoverEveryTaskOnce) {
 TEST_F(ShardBatch, TheCommandLineTakesAndRefusesTheSameShards) {
     const CliResult ok = cli({"batch", files[0], files[1], files[2], files[3], files[4], "--shard", "2/3", "-o", (dir / "cli").string()});
     ASSERT_EQ(ok.code, 0) << ok.err;
-    EXPECT_EQ(rows_of(dir / "cli" / "batch.csv"), (std::map<int, std::string>{{1, "t1"}, {4, "t4"}}));
+    EXPECT_EQ(rows_of(dir / "cli" / "batch.2-of-3.csv"), (std::map<int, std::string>{{1, "t1"}, {4, "t4"}}));
     for (const std::string text : {"1/1", "3/8", "8/8"}) {
         const CliResult r = cli({"batch", files[0], "--shard", text, "-o", (dir / ("ok-" + text.substr(0, 1))).string()});
         EXPECT_EQ(r.code, 0) << text << ": " << r.err;

@@ -163,7 +163,7 @@ Sweep::Sweep(const ConfigNode& root, std::string file, TaskFormat format) : file
                 continue;
             }
             if (key[i] == '.') {
-                ok = !steps.empty() && i + 1 < key.size();
+                ok = !steps.empty() && i + 1 < key.size() && key[i + 1] != '.' && key[i + 1] != '[';  // a name follows
                 ++i;
                 continue;
             }
