@@ -9,7 +9,8 @@ packages=(build-essential cmake pkg-config
           libeigen3-dev libsundials-dev libgnuplot-iostream-dev libboost-iostreams-dev
           libboost-filesystem-dev libboost-system-dev
           libcli11-dev libyaml-cpp-dev libinih-dev gnuplot-nox
-          libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
+          slurmctld slurmd slurm-client munge)   # Slurm: the test of scripts/slurm_submit.sh (slurm_local.sh)
 
 missing=()
 for p in "${packages[@]}"; do
@@ -19,8 +20,14 @@ if ((${#missing[@]})); then
   echo "scarasim setup: installing ${missing[*]}" >&2
   sudo=""; [ "$(id -u)" -eq 0 ] || sudo="sudo"
   export DEBIAN_FRONTEND=noninteractive
+  # No package's service is started (Slurm's and munge's daemons are started by scripts/slurm_local.sh).
+  policy=/usr/sbin/policy-rc.d added_policy=0
+  if [ ! -e "$policy" ]; then
+    printf '#!/bin/sh\nexit 101\n' | $sudo tee "$policy" >/dev/null && $sudo chmod +x "$policy" && added_policy=1
+  fi
   $sudo apt-get update -qq
   $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  [ "$added_policy" -eq 0 ] || $sudo rm -f "$policy"
 fi
 
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE="${CMAKE_BUILD_TYPE:-Release}" "$@" >/dev/null

@@ -38,3 +38,9 @@ gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPER
 # The installed package: find_package(scarasim) from a consumer project, against an install prefix.
 add_test(NAME InstalledPackage.AConsumerProjectFindsAndUsesIt
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# scripts/slurm_submit.sh against a real Slurm: a single-node cluster started by scripts/slurm_local.sh
+# (as root; ~45 s with the cluster's start). Skipped (exit 77) when Slurm or munge is not installed.
+add_test(NAME SlurmArrays.MergedBatchEqualsTheUnshardedRun
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_arrays.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(SlurmArrays.MergedBatchEqualsTheUnshardedRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
