@@ -293,16 +293,21 @@ void AtomicFile::publish(const std::string& finished, const std::string& path) {
 namespace {
 
 // Appends rows of `columns` doubles in CSV: shortest round-trip form, NaN as an empty cell.
+// Each number is formatted straight into the string's own space (at most 24 characters and a comma a
+// cell: "-2.2250738585072014e-308"), which is then cut to what was written.
 void format_rows(const double* values, size_t rows, size_t columns, std::string& out) {
-    char buffer[32];
+    constexpr size_t kCell = 25;
     for (size_t r = 0; r < rows; ++r, values += columns) {
+        const size_t start = out.size();
+        out.resize(start + columns * kCell + 1);
+        char* p = out.data() + start;
         for (size_t i = 0; i < columns; ++i) {
-            if (i) out += ',';
+            if (i) *p++ = ',';
             if (std::isnan(values[i])) continue;  // an empty cell: not computed
-            const auto result = std::to_chars(buffer, buffer + sizeof buffer, values[i]);
-            out.append(buffer, result.ptr);
+            p = std::to_chars(p, p + (kCell - 1), values[i]).ptr;
         }
-        out += '\n';
+        *p++ = '\n';
+        out.resize(static_cast<size_t>(p - out.data()));
     }
 }
 
