@@ -60,7 +60,7 @@ for ((i = 0; i < 42; i++)); do  # which of the pair goes first alternates
     if [ "$which" = again ]; then again+=($(( ${t1/./} - ${t0/./} ))); else fresh+=($(( ${t1/./} - ${t0/./} ))); fi
   done
 done
-median_of() { printf '%s\n' "$@" | sort -n | awk '{a[NR]=$1} END {printf "%.2f", a[(NR+1)/2]/1000}'; }
+median_of() { printf '%s\n' "$@" | sort -n | awk '{a[NR]=$1} END {m = NR % 2 ? a[(NR + 1) / 2] : (a[NR / 2] + a[NR / 2 + 1]) / 2; printf "%.2f", m / 1000}'; }
 echo "run into a new folder $(median_of "${fresh[@]}") ms; into the folder of the previous run $(median_of "${again[@]}") ms"
 python3 - "$work" <<'PY'
 # Writing a 1.6 KB summary under a temporary name and renaming it over the previous one, against
