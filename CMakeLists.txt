@@ -123,7 +123,7 @@ scarasim_layer(motion
   PUBLIC scarasim_model)
 scarasim_layer(sim
   SOURCES src/sim/cvode_integrator.cpp src/sim/small_dense_solver.cpp src/sim/small_vector_operations.cpp
-          src/sim/controller.cpp src/sim/simulation.cpp
+          src/sim/controller.cpp src/sim/method_choice.cpp src/sim/simulation.cpp
   PUBLIC scarasim_motion
   PRIVATE ${SCARASIM_SUNDIALS})
 scarasim_layer(io

@@ -14,6 +14,7 @@ add_executable(scarasim_tests
   test_time_optimal.cpp
   test_plan_check.cpp
   test_simulation.cpp
+  test_integration_method.cpp
   test_sundials_parts.cpp
   test_cli.cpp
   test_end_to_end.cpp

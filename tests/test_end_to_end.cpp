@@ -18,6 +18,7 @@
 
 #include "binary_support.hpp"
 #include "json_support.hpp"
+#include "scarasim/sim/method_choice.hpp"
 #include "scarasim/io/task_file.hpp"
 
 namespace fs = std::filesystem;
@@ -174,9 +175,13 @@ TEST_F(EndToEnd, DemoWritesEveryOutput) {
 
     const Json& m = s.at("simulation");
     EXPECT_EQ(m.at("controller"), "computed_torque");
-    EXPECT_EQ(m.at("method"), "bdf");
+    EXPECT_EQ(m.at("method_setting"), "auto");
+    // auto: BDF exactly where the closed loop's fastest mode is stiff, and the reason says which.
+    const bool stiff = m.at("fastest_mode").get<double>() >= scarasim::kStiffMode;
+    EXPECT_EQ(m.at("method"), stiff ? "bdf" : "adams");
+    EXPECT_NE(m.at("method_reason").get<std::string>().find(stiff ? "stiff" : "not stiff"), std::string::npos);
     EXPECT_EQ(m.at("rtol"), 1e-8);
-    EXPECT_EQ(m.at("atol"), 1e-10);
+    EXPECT_EQ(m.at("atol"), 1e-10);  // as configs/demo.yaml sets it
     EXPECT_EQ(m.at("duration"), p.at("duration"));  // the plan's duration by default
     EXPECT_EQ(m.at("simulated_until").get<double>(), sim_csv.column("t").back());
     EXPECT_EQ(m.at("simulated_until"), m.at("duration"));

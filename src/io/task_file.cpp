@@ -367,7 +367,7 @@ void Reader::simulate(const ConfigNode& n) {
             fail(*v, "simulate.rtol", format_number(s.integration.rtol) + " is outside [1e-15, 1)");
     }
     if (auto* v = n.find("atol")) s.integration.atol = positive(*v, "simulate.atol", "");
-    if (auto* v = n.find("method")) s.integration.method = choice(*v, "simulate.method", kIntegrationMethodNames);
+    if (auto* v = n.find("method")) s.integration.method = choice(*v, "simulate.method", kMethodSettingNames);
     if (auto* i = n.find("initial")) {
         keys(*i, "simulate.initial", {"q", "qd"});
         if (auto* v = i->find("q")) s.initial_q = deg_to_rad(vec2(*v, "simulate.initial.q", "deg"));

@@ -23,6 +23,73 @@ double joint_limit_tolerance(const SimulationOptions& options) {
     return options.joint_limit_tolerance.value_or(std::clamp(1.0e4 * options.rtol, 1.0e-5, 1.0e-3));
 }
 
+double absolute_tolerance(const SimulationOptions& options) { return options.atol.value_or(1.0e-3 * options.rtol); }
+
+namespace {
+
+/// Where the stiffness of the closed loop is measured: the start, and for a planned reference the
+/// reference state at 256 even times and on both sides of each breakpoint (a phase's first and last
+/// instants, where a profile rests or turns).
+std::vector<ProbeState> probe_states(const RobotModel& plant, const Controller& controller, const Vec2& q0,
+                                     const Vec2& qd0, double duration) {
+    std::vector<ProbeState> probes{{0.0, {q0[0], q0[1], qd0[0], qd0[1]}}};
+    if (controller.has_reference() && controller.kind() != ControllerKind::none) {
+        std::vector<double> times;
+        constexpr int kEven = 16;  // the gains' mode varies with M(q) only: smoothly along the path
+        for (int k = 0; k <= kEven; ++k) times.push_back(duration * k / kEven);
+        for (double b : controller.breakpoints()) {
+            const double d = 1e-9 * std::max(1.0, b);
+            times.push_back(b - d);
+            times.push_back(b + d);
+        }
+        for (double t : times) {
+            if (t < 0.0 || t > duration) continue;
+            const TrajectorySample r = controller.reference(t);
+            probes.push_back({t, {r.q[0], r.q[1], r.qd[0], r.qd[1]}});
+        }
+    }
+    // Coulomb friction is stiffest where a joint's speed crosses zero (a stop, a reversal): the same
+    // poses at rest.
+    if (!plant.friction().coulomb.isZero(0.0)) {
+        const size_t moving = probes.size();
+        for (size_t i = 0; i < moving; ++i) probes.push_back({probes[i].t, {probes[i].y[0], probes[i].y[1], 0.0, 0.0}});
+    }
+    return probes;
+}
+
+/// What makes a stiff loop stiff: friction when the loop without it is not, else the controller's gains
+/// (pd, computed torque) or the arm itself.
+std::string stiffness_cause(const RobotModel& plant, const Controller& controller,
+                            const std::vector<ProbeState>& probes) {
+    const bool has_gains =
+        controller.kind() == ControllerKind::pd || controller.kind() == ControllerKind::computed_torque;
+    if (!plant.frictionless()) {
+        RobotParameters without = plant.parameters();
+        without.friction = Friction{};
+        const RobotModel smooth(without);
+        ArmOde loop(smooth, controller, false);
+        double worst = 0.0;
+        for (const ProbeState& p : probes) worst = std::max(worst, fastest_mode(loop, p.t, p.y));
+        if (worst < kStiffMode) {
+            const Friction& f = plant.friction();
+            return f.coulomb.isZero(0.0)
+                       ? "viscous friction"
+                       : "Coulomb friction smoothed over " + format_significant(f.coulomb_smoothing, 3) + " rad/s";
+        }
+    }
+    return has_gains ? "the controller's gains" : "the arm's own dynamics";
+}
+
+/// The method for these options, and why.
+MethodChoice method_for(const RobotModel& plant, const Controller& controller, ArmOde& ode, const Vec2& q0,
+                        const Vec2& qd0, const SimulationOptions& options) {
+    const std::vector<ProbeState> probes = probe_states(plant, controller, q0, qd0, options.duration);
+    return choose_method(options.method, fastest_mode(ode, probes),
+                         [&] { return stiffness_cause(plant, controller, probes); });
+}
+
+}  // namespace
+
 Vec2 ArmOde::saturate(const Vec2& tau) const {
     const auto& max = plant_.parameters().max_torque;
     return max ? Vec2(tau.cwiseMax(-*max).cwiseMin(*max)) : tau;
@@ -66,7 +133,8 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
     if (limits && !within_joint_limits(plant, q0, band))
         throw std::invalid_argument("the initial joint angles are outside the joint limits");
     ArmOde ode(plant, controller, limits, band);
-    CvodeIntegrator integrator(ode, options.method, options.rtol, options.atol);
+    result.method = method_for(plant, controller, ode, q0, qd0, options);
+    CvodeIntegrator integrator(ode, result.method.method, options.rtol, absolute_tolerance(options));
     double y[4] = {q0[0], q0[1], qd0[0], qd0[1]};
     integrator.reset(0.0, y);
 

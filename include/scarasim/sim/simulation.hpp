@@ -10,6 +10,7 @@
 
 #include "scarasim/sim/controller.hpp"
 #include "scarasim/sim/cvode_integrator.hpp"
+#include "scarasim/sim/method_choice.hpp"
 
 namespace scarasim {
 
@@ -39,9 +40,12 @@ private:
 struct SimulationOptions {
     double duration = 1.0;  ///< [s]
     double rate = 1000.0;   ///< output rows per second [1/s]
-    double rtol = 1.0e-8;
-    double atol = 1.0e-10;
-    IntegrationMethod method = IntegrationMethod::bdf;
+    double rtol = 1.0e-8;   ///< CVODE's relative tolerance
+    /// CVODE's absolute tolerance [rad, rad/s]; default 1e-3 rtol (absolute_tolerance). It governs every
+    /// component near zero — a joint at 0 rad, the speeds at rest — whose errors an open-loop unstable
+    /// motion amplifies: a fixed atol above rtol's scale would stop the error converging with rtol.
+    std::optional<double> atol;
+    MethodSetting method = MethodSetting::automatic;  ///< `auto` chooses by stiffness (choose_method)
     bool stop_at_joint_limits = true;
     /// Stop exactly and restart the method at each point where the controller's torque is not smooth
     /// (Controller::breakpoints: segment junctions, profile phases, time-optimal grid intervals).
@@ -56,6 +60,8 @@ struct SimulationOptions {
 
 /// The tolerance a simulation with these options uses [rad].
 double joint_limit_tolerance(const SimulationOptions& options);
+/// The absolute tolerance it uses: atol, or 1e-3 rtol [rad, rad/s].
+double absolute_tolerance(const SimulationOptions& options);
 
 struct SimRow {
     double t = 0.0;                                                 ///< [s]
@@ -79,6 +85,7 @@ struct SimulationResult {
     long row_count = 0;       ///< rows produced
     double last_time = 0.0;   ///< time of the last row [s]
     IntegratorStats stats;
+    MethodChoice method;      ///< the method that ran, and why
     std::optional<JointLimitEvent> limit_event;  ///< set when a joint limit stopped the run
     std::string error;                           ///< integrator failure, "" if none
     double max_e_xy = 0.0;                       ///< [m] (0 without a planned reference)
