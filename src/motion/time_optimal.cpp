@@ -1,109 +1,342 @@
 #include "scarasim/motion/time_optimal.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "scarasim/model/dynamics.hpp"
-#include "scarasim/motion/continuous_scan.hpp"
 #include "scarasim/core/error.hpp"
+#include "scarasim/model/dynamics.hpp"
 
 namespace scarasim {
 
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A limit may be exceeded at a grid point by rounding only: this much of it.
+constexpr double kRowTolerance = 1e-11;
+// Between grid points, a limit is tightened on an interval where it is exceeded by more than this much
+// of it (the plan check allows 1e-6).
+constexpr double kBetweenTolerance = 1e-7;
+constexpr int kMaxPasses = 12;
+constexpr int kLinearisations = 6;  // successive linearisations of friction for one controllable set
 
-// alpha u + beta x <= gamma
-struct Constraint {
+double sq(double v) { return v * v; }
+
+// ---------------------------------------------------------------------------------------------------
+// The robot's limits and friction, and what the path gives at one grid point.
+
+struct Limits {
+    bool torque = false, velocity = false, acceleration = false;
+    Vec2 tmax = Vec2::Zero(), vmax = Vec2::Zero(), amax = Vec2::Zero();
+    Vec2 fv = Vec2::Zero(), fc = Vec2::Zero();  // friction, counted only where torque is limited
+    double inv_eps = 0.0;
+    bool coulomb() const { return fc[0] != 0.0 || fc[1] != 0.0; }
+    bool friction(int j) const { return fv[j] != 0.0 || fc[j] != 0.0; }
+};
+
+Limits limits_of(const RobotModel& model) {
+    const RobotParameters& p = model.parameters();
+    Limits l;
+    if (p.max_torque) l.torque = true, l.tmax = *p.max_torque;
+    if (p.max_velocity) l.velocity = true, l.vmax = *p.max_velocity;
+    if (p.max_acceleration) l.acceleration = true, l.amax = *p.max_acceleration;
+    if (l.torque && !model.frictionless()) {
+        l.fv = model.friction().viscous;
+        l.fc = model.friction().coulomb;
+        l.inv_eps = 1.0 / model.friction().coulomb_smoothing;
+    }
+    return l;
+}
+
+// tau = a u + b x + c + f(dq sqrt(x)) at one point of the path.
+struct PointData {
+    Vec2 q, dq, ddq;  // q, q', q''
+    Vec2 a, b, c;     // M q', M q'' + b(q, q'), g(q)
+};
+
+PointData point_data(const RobotModel& model, const JointPathPoint& p) {
+    PointData d;
+    d.q = p.q;
+    d.dq = p.dq;
+    d.ddq = p.ddq;
+    const Mat2 m = mass_matrix(model, p.q);
+    d.a = m * p.dq;
+    d.b = m * p.ddq + coriolis_vector(model, p.q, p.dq);
+    d.c = gravity_torque(model, p.q);
+    return d;
+}
+
+// How much each limit is tightened on one interval (1: not at all).
+struct Factors {
+    double torque[2][2] = {{1.0, 1.0}, {1.0, 1.0}};  // [joint][0: upper side, 1: lower side]
+    double accel[2][2] = {{1.0, 1.0}, {1.0, 1.0}};
+    double velocity[2] = {1.0, 1.0};
+    double smallest() const {
+        double m = std::min(velocity[0], velocity[1]);
+        for (int j = 0; j < 2; ++j)
+            for (int k = 0; k < 2; ++k) m = std::min({m, torque[j][k], accel[j][k]});
+        return m;
+    }
+};
+
+// ---------------------------------------------------------------------------------------------------
+// One interval's limits as rows in (x, y) = (sd^2 at its start, sd^2 at its end), u = (y - x) / (2 delta):
+//   G = k (y - x) + p x + q y + r + fx(x) + fy(y) <= 0,
+// fx, fy a joint's friction at the start or end, cv qd + cc tanh(qd / eps) with qd = q'_j sqrt(z).
+
+struct FrictionRef {
+    int joint = -1;  // -1: none
+    double cv = 0.0, cc = 0.0;
+};
+
+struct Row {
+    double k = 0.0, p = 0.0, q = 0.0, r = 0.0;
+    double tol = 0.0;  // the excess accepted (rounding)
+    FrictionRef fx, fy;
+};
+
+// qd_j and tanh(qd_j / eps) at one end of an interval for one z.
+struct EndValues {
+    double qd[2] = {0.0, 0.0}, th[2] = {0.0, 0.0};
+};
+
+double friction(const FrictionRef& f, const EndValues& e) {
+    return f.joint < 0 ? 0.0 : f.cv * e.qd[f.joint] + f.cc * e.th[f.joint];
+}
+
+constexpr int kMaxRows = 24;  // 2 joints x 2 sides x (2 ends x (own + cross) torque + 2 ends acceleration)
+
+struct IntervalRows {
+    std::array<Row, kMaxRows> row;
+    int n = 0;
+    double d0[2] = {0.0, 0.0}, d1[2] = {0.0, 0.0};  // q' at the start and at the end
+    double inv_eps = 0.0;
+    bool coulomb = false;
+    double x_cap = kInf, y_cap = kInf;  // the velocity limits
+    double delta = 0.0;
+
+    EndValues values(const double d[2], double z) const {
+        EndValues e;
+        const double w = std::sqrt(std::max(z, 0.0));
+        for (int j = 0; j < 2; ++j) {
+            e.qd[j] = d[j] * w;
+            e.th[j] = coulomb ? std::tanh(e.qd[j] * inv_eps) : 0.0;
+        }
+        return e;
+    }
+    // d/dz of a friction term at z (for z near 0, the chord to z_chord).
+    double slope(const FrictionRef& f, const double d[2], double z, double z_chord) const {
+        if (f.joint < 0 || d[f.joint] == 0.0) return 0.0;
+        const double dj = d[f.joint];
+        auto term = [&](double zz) {
+            const double qd = dj * std::sqrt(zz);
+            return f.cv * qd + f.cc * std::tanh(qd * inv_eps);
+        };
+        if (!(z > 1e-9 * z_chord)) return (term(z_chord) - term(0.0)) / z_chord;
+        const double w = std::sqrt(z), th = std::tanh(dj * w * inv_eps);
+        return dj * (f.cv + f.cc * inv_eps * (1.0 - th * th)) / (2.0 * w);
+    }
+};
+
+// The Coulomb term at the other end's speed is needed where it changes quickly within the interval
+// (a joint reversing, or leaving or coming to rest): the torque between the grid points is then bounded
+// by the worse of the two ends' Coulomb friction. Next to a rest point, only on the side that friction
+// pushes towards (on the other side the change happens at the rest point itself).
+bool needs_cross(const Limits& lim, int j, double sigma, double d0, double d1, bool rest_start, bool rest_end) {
+    if (!lim.torque || lim.fc[j] == 0.0) return false;
+    if (rest_start && sigma * d1 < 0.0) return false;
+    if (rest_end && sigma * d0 < 0.0) return false;
+    return true;
+}
+
+void build_rows(const Limits& lim, const PointData& s, const PointData& e, double delta, const Factors& f,
+                bool rest_start, bool rest_end, IntervalRows& ir) {
+    ir.n = 0;
+    ir.delta = delta;
+    ir.inv_eps = lim.inv_eps;
+    ir.coulomb = lim.coulomb();
+    for (int j = 0; j < 2; ++j) ir.d0[j] = s.dq[j], ir.d1[j] = e.dq[j];
+    const double h = 1.0 / (2.0 * delta);
+    if (lim.torque)
+        for (int j = 0; j < 2; ++j)
+            for (int side = 0; side < 2; ++side) {
+                const double sigma = side == 0 ? 1.0 : -1.0;
+                const double t = lim.tmax[j] * f.torque[j][side], tol = kRowTolerance * lim.tmax[j];
+                const FrictionRef full{lim.friction(j) ? j : -1, sigma * lim.fv[j], sigma * lim.fc[j]};
+                Row start{sigma * s.a[j] * h, sigma * s.b[j], 0.0, sigma * s.c[j] - t, tol, full, {}};
+                Row end{sigma * e.a[j] * h, 0.0, sigma * e.b[j], sigma * e.c[j] - t, tol, {}, full};
+                ir.row[ir.n++] = start;
+                ir.row[ir.n++] = end;
+                if (needs_cross(lim, j, sigma, s.dq[j], e.dq[j], rest_start, rest_end)) {
+                    const FrictionRef viscous{lim.fv[j] != 0.0 ? j : -1, sigma * lim.fv[j], 0.0};
+                    const FrictionRef coulomb{j, 0.0, sigma * lim.fc[j]};
+                    start.fx = viscous, start.fy = coulomb;
+                    end.fx = coulomb, end.fy = viscous;
+                    ir.row[ir.n++] = start;
+                    ir.row[ir.n++] = end;
+                }
+            }
+    if (lim.acceleration)
+        for (int j = 0; j < 2; ++j)
+            for (int side = 0; side < 2; ++side) {
+                const double sigma = side == 0 ? 1.0 : -1.0;
+                const double am = lim.amax[j] * f.accel[j][side], tol = kRowTolerance * lim.amax[j];
+                ir.row[ir.n++] = Row{sigma * s.dq[j] * h, sigma * s.ddq[j], 0.0, -am, tol, {}, {}};
+                ir.row[ir.n++] = Row{sigma * e.dq[j] * h, 0.0, sigma * e.ddq[j], -am, tol, {}, {}};
+            }
+    ir.x_cap = ir.y_cap = kInf;
+    if (lim.velocity)
+        for (int j = 0; j < 2; ++j) {
+            const double v = lim.vmax[j] * f.velocity[j];
+            if (s.dq[j] != 0.0) ir.x_cap = std::min(ir.x_cap, sq(v / s.dq[j]));
+            if (e.dq[j] != 0.0) ir.y_cap = std::min(ir.y_cap, sq(v / e.dq[j]));
+        }
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The exact feasible y for a fixed x: each row is then g(y) = c1 y + c0 + fy(y), and its friction part
+// is concave in y (where it pushes along the row's sense of motion) or convex, so the y <= y0 where
+// g(y) <= 0 form [0, r1] (concave) or [r1, r2] (convex) below a y0 where g > 0.
+
+struct RowInY {
+    double x, k, q, base;  // g(y) = k (y - x) + q y + base + fy(y)
+    double cv = 0.0, cc = 0.0, d = 0.0, inv_eps = 0.0;
+    bool linear() const { return d == 0.0 || (cv == 0.0 && cc == 0.0); }
+    bool concave() const { return (cv != 0.0 ? cv : cc) * d > 0.0; }
+    double value(double y) const {
+        double g = k * (y - x) + q * y + base;
+        if (!linear()) {
+            const double qd = d * std::sqrt(y);
+            g += cv * qd + cc * std::tanh(qd * inv_eps);
+        }
+        return g;
+    }
+    double slope(double y) const {
+        if (linear()) return k + q;
+        if (!(y > 0.0)) return d * (cv + cc * inv_eps) > 0.0 ? kInf : -kInf;
+        const double w = std::sqrt(y), th = std::tanh(d * w * inv_eps);
+        return k + q + d * (cv + cc * inv_eps * (1.0 - th * th)) / (2.0 * w);
+    }
+};
+
+// The largest y in [0, y0] with g(y) <= tol, where g(y0) > tol; -1 when there is none.
+double root_below(const RowInY& g, double y0, double g0, double tol) {
+    if (g.linear()) {
+        const double c1 = g.k + g.q;
+        if (!(c1 > 0.0)) return -1.0;
+        double y = y0 - g0 / c1;
+        for (int i = 0; i < 8 && y >= 0.0 && g.value(y) > tol; ++i) y -= std::max(std::abs(y), 1e-300) * 4e-16 * (1 << i);
+        if (y < 0.0) return g.value(0.0) <= tol ? 0.0 : -1.0;
+        return y;
+    }
+    double a = -1.0, c = y0;  // a: where g <= tol (when >= 0), c: where g > tol
+    if (g.concave()) {
+        if (g.value(0.0) > tol) return -1.0;
+        a = 0.0;
+    } else if (!(g.slope(y0) > 0.0)) {
+        return -1.0;  // convex and falling towards y0: higher still below it
+    }
+    double y = y0, gy = g0;
+    for (int it = 0; it < 200; ++it) {
+        const double s = g.slope(y);
+        double next = (s > 0.0 && std::isfinite(s)) ? y - gy / s : std::numeric_limits<double>::quiet_NaN();
+        if (a >= 0.0) {
+            if (!(next > a && next < c)) next = 0.5 * (a + c);
+        } else if (!(next < c)) {
+            next = 0.5 * c;
+        }
+        if (next < 0.0) next = 0.0;
+        const double gn = g.value(next);
+        if (gn <= tol) {
+            if (gn >= -tol) return next;
+            a = next;
+            y = next;
+        } else {
+            c = next;
+            y = next;
+            if (a < 0.0 && !(g.slope(next) > 0.0)) {
+                // Convex and still above the level left of its minimum: the minimum lies in (next, c_old).
+                double lo = next, hi = y0;
+                for (int i = 0; i < 200 && hi - lo > 1e-16 * hi; ++i) {
+                    const double mid = 0.5 * (lo + hi);
+                    (g.slope(mid) > 0.0 ? hi : lo) = mid;
+                }
+                if (g.value(hi) > tol) return -1.0;
+                a = hi;
+                c = y0;
+                y = a;
+            }
+        }
+        gy = g.value(y);
+        if (a >= 0.0 && c - a <= 4e-16 * c) return a;
+    }
+    return a;
+}
+
+// The largest y in [lo, hi] (and below the velocity limit) at which every row holds with x fixed;
+// -1 when there is none.
+double largest_y(const IntervalRows& ir, double x, double lo, double hi) {
+    hi = std::min(hi, ir.y_cap);
+    if (hi < lo) {
+        if (hi < lo * (1.0 - 1e-12)) return -1.0;
+        lo = hi;
+    }
+    const EndValues ex = ir.values(ir.d0, x);
+    double base[kMaxRows];
+    for (int k = 0; k < ir.n; ++k) base[k] = ir.row[k].p * x + ir.row[k].r + friction(ir.row[k].fx, ex);
+    double y = hi;
+    for (int round = 0; round < 4 * kMaxRows; ++round) {
+        const EndValues ey = ir.values(ir.d1, y);
+        int worst = -1;
+        double most = 0.0, g_worst = 0.0;
+        for (int k = 0; k < ir.n; ++k) {
+            const Row& r = ir.row[k];
+            const double g = r.k * (y - x) + r.q * y + base[k] + friction(r.fy, ey);
+            if (!(g > r.tol)) continue;
+            const double step = g / std::max(std::abs(r.k + r.q), 1e-300);  // how far down it asks, roughly
+            if (worst < 0 || step > most) worst = k, most = step, g_worst = g;
+        }
+        if (worst < 0) return y;
+        const Row& r = ir.row[worst];
+        RowInY g{x, r.k, r.q, base[worst]};
+        if (r.fy.joint >= 0) g.cv = r.fy.cv, g.cc = r.fy.cc, g.d = ir.d1[r.fy.joint], g.inv_eps = ir.inv_eps;
+        y = root_below(g, y, g_worst, r.tol);
+        if (y < lo) return y >= 0.0 && y >= lo - 1e-12 * lo ? lo : -1.0;
+    }
+    return -1.0;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// The same rows linearised in friction around a point, as constraints alpha u + beta x <= gamma: the
+// controllable set's bounds are those of a small linear program in (u, x), solved by pairing every
+// lower bound on u with every upper bound, and re-linearised at its solution until it settles.
+
+struct Linear {
     double alpha, beta, gamma;
 };
 
-// The limits of one grid interval, linear in (u, x): those of its start point (2 joints x (2 torque +
-// 2 acceleration) + velocity + x >= 0), those of its end point reached with the same u, and 2 for the
-// next controllable set.
 template <int Capacity>
-struct ConstraintSet {
-    Constraint c[Capacity];
+struct LinearSet {
+    Linear c[Capacity];
     int n = 0;
     void add(double alpha, double beta, double gamma) { c[n++] = {alpha, beta, gamma}; }
-    /// The constraints of the interval's end point, x_end = x + 2 delta u, in terms of (u, x).
-    template <int Other>
-    void add_end(const ConstraintSet<Other>& end, double delta) {
-        for (int k = 0; k < end.n; ++k) add(end.c[k].alpha + 2.0 * delta * end.c[k].beta, end.c[k].beta, end.c[k].gamma);
-    }
-    template <int Other>
-    void add_all(const ConstraintSet<Other>& other) {
-        for (int k = 0; k < other.n; ++k) c[n++] = other.c[k];
-    }
 };
-using PointLimits = ConstraintSet<10>;       // one grid point
-using PointConstraints = ConstraintSet<24>;  // one interval: both ends and the next controllable set
 
-// The constraints of grid point `p` at scale `scale` of the limits; `sd_hint` > 0 linearises viscous
-// friction F_v |q'| sd <= F_v |q'| (x / (2 sd_hint) + sd_hint / 2) (the tangent of sqrt at the hint: an
-// over-estimate, so the result stays feasible).
-PointLimits constraints_at(const RobotModel& model, const JointPathPoint& p, double scale, double sd_hint) {
-    const RobotParameters& lim = model.parameters();
-    PointLimits pc;
-    if (lim.max_torque) {
-        const Mat2 m = mass_matrix(model, p.q);
-        const Vec2 a = m * p.dq;
-        const Vec2 b = m * p.ddq + coriolis_vector(model, p.q, p.dq);
-        Vec2 c = gravity_torque(model, p.q);
-        const Friction& f = model.friction();
-        for (int j = 0; j < 2; ++j) {
-            const double dir = p.dq[j] > 0.0 ? 1.0 : (p.dq[j] < 0.0 ? -1.0 : 0.0);
-            const double coulomb = f.coulomb[j] * dir;  // |tanh| <= 1: the full value bounds it
-            double viscous_x = 0.0, viscous_0 = 0.0;    // viscous torque <= viscous_x x + viscous_0 (towards dir)
-            if (f.viscous[j] != 0.0 && dir != 0.0) {
-                const double hint = std::max(sd_hint, 1e-6);
-                viscous_x = f.viscous[j] * std::abs(p.dq[j]) / (2.0 * hint);
-                viscous_0 = f.viscous[j] * std::abs(p.dq[j]) * hint / 2.0;
-            }
-            const double tmax = (*lim.max_torque)[j] * scale;
-            // Friction acts along dir with magnitude in [0, |coulomb| + viscous bound]; each side of the
-            // torque limit takes its worst case.
-            if (dir >= 0.0) {
-                pc.add(a[j], b[j] + viscous_x, tmax - c[j] - coulomb - viscous_0);
-                pc.add(-a[j], -b[j], tmax + c[j]);
-            } else {
-                pc.add(a[j], b[j], tmax - c[j]);
-                pc.add(-a[j], -b[j] + viscous_x, tmax + c[j] + coulomb - viscous_0);
-            }
-        }
-    }
-    if (lim.max_acceleration)
-        for (int j = 0; j < 2; ++j) {
-            const double amax = (*lim.max_acceleration)[j] * scale;
-            pc.add(p.dq[j], p.ddq[j], amax);
-            pc.add(-p.dq[j], -p.ddq[j], amax);
-        }
-    double x_max = kInf;
-    if (lim.max_velocity)
-        for (int j = 0; j < 2; ++j)
-            if (p.dq[j] != 0.0) x_max = std::min(x_max, std::pow((*lim.max_velocity)[j] * scale / std::abs(p.dq[j]), 2));
-    if (std::isfinite(x_max)) pc.add(0.0, 1.0, x_max);
-    pc.add(0.0, -1.0, 0.0);  // x >= 0
-    return pc;
-}
-
-// The interval of x for which some u satisfies every constraint: each constraint bounds u from
-// above (alpha > 0) or below (alpha < 0) by a line in x; a pair of them bounds x.
 struct Interval {
     double lo, hi;
     bool empty() const { return !(lo <= hi); }
 };
 
+// The x for which some u satisfies every constraint.
 template <int Capacity>
-Interval feasible_x(const ConstraintSet<Capacity>& pc) {
+Interval feasible_x(const LinearSet<Capacity>& pc) {
     Interval x{0.0, kInf};
-    // Bounds on u as lines p + r x: lower bounds from alpha < 0, upper bounds from alpha > 0.
     double lo_p[Capacity], lo_r[Capacity], hi_p[Capacity], hi_r[Capacity];
     int n_lo = 0, n_hi = 0;
     for (int k = 0; k < pc.n; ++k) {
-        const Constraint& a = pc.c[k];
+        const Linear& a = pc.c[k];
         if (a.alpha < 0.0) {
             lo_p[n_lo] = a.gamma / a.alpha;
             lo_r[n_lo++] = -a.beta / a.alpha;
@@ -118,7 +351,6 @@ Interval feasible_x(const ConstraintSet<Capacity>& pc) {
             return {1.0, 0.0};
         }
     }
-    // Each pair: p_lo + r_lo x <= p_hi + r_hi x  <=>  (r_lo - r_hi) x <= p_hi - p_lo.
     for (int k = 0; k < n_lo; ++k)
         for (int l = 0; l < n_hi; ++l) {
             const double slope = lo_r[k] - hi_r[l], rhs = hi_p[l] - lo_p[k];
@@ -131,57 +363,416 @@ Interval feasible_x(const ConstraintSet<Capacity>& pc) {
 
 // The admissible u at a given x: [max of lower bounds, min of upper bounds].
 template <int Capacity>
-Interval feasible_u(const ConstraintSet<Capacity>& pc, double x) {
+Interval feasible_u(const LinearSet<Capacity>& pc, double x) {
     Interval u{-kInf, kInf};
     for (int k = 0; k < pc.n; ++k) {
-        const Constraint& a = pc.c[k];
-        const double bound = (a.gamma - a.beta * x);
+        const Linear& a = pc.c[k];
+        const double bound = a.gamma - a.beta * x;
         if (a.alpha > 0.0) u.hi = std::min(u.hi, bound / a.alpha);
         else if (a.alpha < 0.0) u.lo = std::max(u.lo, bound / a.alpha);
     }
     return u;
 }
 
-// The limit a motion sample uses most: the largest |value| / limit over torque, velocity and
-// acceleration (in that order on ties), and which.
-struct LimitUse {
-    double ratio = -1.0;
-    BindingLimit limit;
-};
+using IntervalLp = LinearSet<kMaxRows + 6>;
 
-// The largest |value| / limit over the scanned motion, for torque, velocity and acceleration: each
-// ratio is scanned on its own (a maximum of several would have kinks the scan cannot bracket).
-double largest_limit_ratio(const RobotModel& model, const ContinuousScan& scan) {
-    const RobotParameters& p = model.parameters();
-    double worst = 0.0;
-    auto consider = [&](const std::optional<Vec2>& limit, Vec2 MotionState::*value) {
-        if (!limit) return;
-        for (int j = 0; j < 2; ++j) {
-            const double l = (*limit)[j];
-            const Extremum e = scan.maximum([&](const MotionState& m) { return std::abs((m.*value)[j]) / l; });
-            if (e.found()) worst = std::max(worst, e.value);
-        }
-    };
-    consider(p.max_torque, &MotionState::tau);
-    consider(p.max_velocity, &MotionState::qd);
-    consider(p.max_acceleration, &MotionState::qdd);
-    return worst;
+// The rows linearised in friction at (xg, yg), with y = x + 2 delta u within `next`.
+void linearise(const IntervalRows& ir, double xg, double yg, const Interval& next, double z_chord, IntervalLp& lp) {
+    lp.n = 0;
+    const double two_delta = 2.0 * ir.delta;
+    const EndValues ex = ir.values(ir.d0, xg), ey = ir.values(ir.d1, yg);
+    for (int k = 0; k < ir.n; ++k) {
+        const Row& r = ir.row[k];
+        const double fx = friction(r.fx, ex), fy = friction(r.fy, ey);
+        const double sx = ir.slope(r.fx, ir.d0, xg, z_chord), sy = ir.slope(r.fy, ir.d1, yg, z_chord);
+        lp.add(two_delta * (r.k + r.q + sy), r.p + r.q + sx + sy, -(r.r + fx - sx * xg + fy - sy * yg));
+    }
+    lp.add(two_delta, 1.0, std::min(next.hi, ir.y_cap));
+    lp.add(-two_delta, -1.0, -std::max(next.lo, 0.0));
+    if (std::isfinite(ir.x_cap)) lp.add(0.0, 1.0, ir.x_cap);
+    lp.add(0.0, -1.0, 0.0);
 }
 
-LimitUse most_used_limit(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
+// The controllable set K_i of interval i from K_{i+1} = next: the x from which some u reaches next
+// with every limit held at both ends.
+Interval controllable(const IntervalRows& ir, const Interval& next, double guess) {
+    const double z_chord = std::max({next.hi, guess, 1e-12});
+    const double two_delta = 2.0 * ir.delta;
+    IntervalLp lp;
+    Interval k{1.0, 0.0};
+    double xg = std::min(guess, ir.x_cap), yg = std::clamp(guess, next.lo, std::min(next.hi, ir.y_cap));
+    for (int it = 0; it < kLinearisations; ++it) {
+        linearise(ir, xg, yg, next, z_chord, lp);
+        const Interval xs = feasible_x(lp);
+        if (xs.empty()) {
+            if (it == 0 && xg > next.lo) {  // try from the slow end
+                xg = yg = std::max(next.lo, 0.0);
+                continue;
+            }
+            break;
+        }
+        const Interval us = feasible_u(lp, xs.hi);
+        const double y = std::clamp(xs.hi + two_delta * 0.5 * (us.lo + us.hi), std::max(next.lo, 0.0), next.hi);
+        const bool settled = k.hi == k.hi && std::abs(xs.hi - k.hi) <= 1e-13 * xs.hi;
+        k = xs;
+        xg = xs.hi;
+        yg = std::isfinite(y) ? y : yg;
+        if (settled) break;
+    }
+    if (k.empty() || !std::isfinite(k.hi)) return k.empty() ? k : Interval{k.lo, k.hi};
+    // The top exactly: some y in next must be reachable from it.
+    if (largest_y(ir, k.hi, next.lo, next.hi) < 0.0) {
+        double lo = k.lo, hi = k.hi;
+        if (largest_y(ir, lo, next.lo, next.hi) < 0.0) {
+            // Neither end is feasible exactly: look for a feasible point in between.
+            bool found = false;
+            for (int i = 1; i < 64 && !found; ++i) {
+                const double x = k.lo + (k.hi - k.lo) * (1.0 - std::ldexp(1.0, -i));
+                if (largest_y(ir, x, next.lo, next.hi) >= 0.0) lo = x, found = true;
+            }
+            if (!found) return {1.0, 0.0};
+        }
+        for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+            const double mid = 0.5 * (lo + hi);
+            (largest_y(ir, mid, next.lo, next.hi) >= 0.0 ? lo : hi) = mid;
+        }
+        k.hi = lo;
+    }
+    // The bottom, where it is above 0 (an end or inner speed to reach): linearised there, then exactly.
+    if (k.lo > 0.0) {
+        for (int it = 0; it < kLinearisations; ++it) {
+            const Interval us = feasible_u(lp, k.lo);
+            const double y = std::clamp(k.lo + two_delta * 0.5 * (us.lo + us.hi), std::max(next.lo, 0.0), next.hi);
+            linearise(ir, k.lo, std::isfinite(y) ? y : next.lo, next, z_chord, lp);
+            const Interval xs = feasible_x(lp);
+            if (xs.empty()) break;
+            const bool settled = std::abs(xs.lo - k.lo) <= 1e-13 * k.lo;
+            k.lo = std::min(xs.lo, k.hi);
+            if (settled) break;
+        }
+        if (largest_y(ir, k.lo, next.lo, next.hi) < 0.0) {
+            double lo = k.lo, hi = k.hi;  // hi is feasible
+            for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+                const double mid = 0.5 * (lo + hi);
+                (largest_y(ir, mid, next.lo, next.hi) >= 0.0 ? hi : lo) = mid;
+            }
+            k.lo = hi;
+        }
+    }
+    return k;
+}
+
+// The largest x at one point at which the torque and acceleration limits leave some u (friction
+// linearised and re-linearised): the maximum velocity curve, for the phase plane.
+double dynamic_limit(const Limits& lim, const PointData& p, double guess) {
+    LinearSet<12> lp;
+    double xg = std::max(guess, 1e-12), hi = kInf;
+    for (int it = 0; it < kLinearisations; ++it) {
+        lp.n = 0;
+        if (lim.torque)
+            for (int j = 0; j < 2; ++j) {
+                double f = 0.0, fs = 0.0;
+                if (lim.friction(j) && p.dq[j] != 0.0) {
+                    const double w = std::sqrt(xg), qd = p.dq[j] * w, th = std::tanh(qd * lim.inv_eps);
+                    f = lim.fv[j] * qd + lim.fc[j] * th;
+                    fs = p.dq[j] * (lim.fv[j] + lim.fc[j] * lim.inv_eps * (1.0 - th * th)) / (2.0 * w);
+                }
+                for (double sigma : {1.0, -1.0})
+                    lp.add(sigma * p.a[j], sigma * (p.b[j] + fs), lim.tmax[j] - sigma * (p.c[j] + f - fs * xg));
+            }
+        if (lim.acceleration)
+            for (int j = 0; j < 2; ++j)
+                for (double sigma : {1.0, -1.0}) lp.add(sigma * p.dq[j], sigma * p.ddq[j], lim.amax[j]);
+        lp.add(0.0, -1.0, 0.0);
+        const Interval xs = feasible_x(lp);
+        if (xs.empty() || !std::isfinite(xs.hi)) return xs.empty() ? 0.0 : kInf;
+        const bool settled = std::abs(xs.hi - hi) <= 1e-12 * xs.hi;
+        hi = xs.hi;
+        if (settled) break;
+        xg = std::max(hi, 1e-12);
+    }
+    return hi;
+}
+
+// The limit a motion sample uses most: the largest |value| / limit over torque, velocity and
+// acceleration (in that order on ties), and which.
+BindingLimit most_used_limit(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
     const RobotParameters& p = model.parameters();
-    LimitUse use;
-    auto consider = [&](const std::optional<Vec2>& limit, const Vec2& value, LimitKind kind) {
-        if (!limit) return;
+    double ratio = -1.0;
+    BindingLimit limit;
+    auto consider = [&](const std::optional<Vec2>& l, const Vec2& value, LimitKind kind) {
+        if (!l) return;
         for (int j = 0; j < 2; ++j) {
-            const double r = std::abs(value[j]) / (*limit)[j];
-            if (r > use.ratio) use = {r, {kind, j}};
+            const double r = std::abs(value[j]) / (*l)[j];
+            if (r > ratio) ratio = r, limit = {kind, j};
         }
     };
     if (p.max_torque) consider(p.max_torque, inverse_dynamics(model, q, qd, qdd), LimitKind::torque);
     consider(p.max_velocity, qd, LimitKind::velocity);
     consider(p.max_acceleration, qdd, LimitKind::acceleration);
-    return use;
+    return limit;
+}
+
+// The largest value of samples f(theta_k) of a smooth function on [0, 1]: the samples and the vertices
+// of the parabolas through each three neighbours that bend down between them.
+double estimated_maximum(const double* theta, const double* f, int n) {
+    double best = -kInf;
+    for (int k = 0; k < n; ++k) best = std::max(best, f[k]);
+    for (int k = 1; k + 1 < n; ++k) {
+        const double x0 = theta[k - 1], x1 = theta[k], x2 = theta[k + 1];
+        const double d01 = (f[k] - f[k - 1]) / (x1 - x0), d12 = (f[k + 1] - f[k]) / (x2 - x1);
+        const double curvature = (d12 - d01) / (x2 - x0);
+        if (!(curvature < 0.0)) continue;
+        const double vertex = 0.5 * (x0 + x1) - d01 / (2.0 * curvature);
+        if (!(vertex >= x0 && vertex <= x2)) continue;
+        best = std::max(best, f[k] + d01 * (vertex - x1) + curvature * (vertex - x0) * (vertex - x1));
+    }
+    return best;
+}
+
+// ---------------------------------------------------------------------------------------------------
+
+class Solver {
+public:
+    Solver(const RobotModel& model, const JointPath& path, double length, const TimeOptimalOptions& options);
+
+    std::vector<double> s, x, u, t;
+    std::vector<Interval> k;
+    std::vector<PointData> right, left;  // each grid point from the right (start of interval i) and left
+    double smallest_factor = 1.0;
+    int passes = 0;
+    Limits lim;
+
+    void run();
+
+private:
+    void backward();
+    void forward();
+    bool tighten();  // true where some limit was exceeded between grid points (and is now tightened)
+    void rows_of(size_t i, IntervalRows& ir) const {
+        build_rows(lim, right[i], left[i + 1], s[i + 1] - s[i], factors_[i], rest_[i], rest_[i + 1], ir);
+    }
+
+    const RobotModel& model_;
+    std::vector<double> pinned_;  // x prescribed at each grid point (NaN: free)
+    std::vector<bool> rest_;      // x prescribed 0
+    std::vector<Factors> factors_;
+    // Points inside each interval where the limits are checked: theta in (0, 1) of its length.
+    std::vector<size_t> sample_begin_;
+    std::vector<double> sample_theta_;
+    std::vector<PointData> sample_point_;
+};
+
+Solver::Solver(const RobotModel& model, const JointPath& path, double length, const TimeOptimalOptions& options)
+    : lim(limits_of(model)), model_(model) {
+    // The grid.
+    if (!options.grid_points.empty()) {
+        s = options.grid_points;
+        if (s.size() < 3 || s.front() != 0.0 || !std::is_sorted(s.begin(), s.end()) ||
+            std::adjacent_find(s.begin(), s.end()) != s.end() || std::abs(s.back() - length) > 1e-12 * length)
+            throw std::invalid_argument("time-optimal profile: the grid must increase from 0 to the path length");
+        s.back() = length;
+    } else {
+        s.resize(static_cast<size_t>(options.grid) + 1);
+        for (size_t i = 0; i < s.size(); ++i) s[i] = length * static_cast<double>(i) / options.grid;
+        s.back() = length;
+    }
+    const size_t n = s.size();
+    auto nearest_inner = [&](double b) {
+        const size_t hi = static_cast<size_t>(std::lower_bound(s.begin(), s.end(), b) - s.begin());
+        size_t i = hi;
+        if (hi > 0 && (hi >= n || b - s[hi - 1] < s[hi] - b)) i = hi - 1;
+        return std::clamp<size_t>(i, 1, n - 2);
+    };
+    std::vector<bool> breaks(n, false);
+    for (double b : options.breakpoints) {
+        if (!(b > 0.0 && b < length)) continue;
+        const size_t i = nearest_inner(b);
+        s[i] = b;
+        breaks[i] = true;
+    }
+    pinned_.assign(n, std::numeric_limits<double>::quiet_NaN());
+    pinned_.front() = sq(options.v0);
+    pinned_.back() = sq(options.v1);
+    for (const auto& [at, speed] : options.speeds) {
+        if (!(at > 0.0 && at < length)) continue;
+        const size_t i = nearest_inner(at);
+        s[i] = at;
+        pinned_[i] = sq(speed);
+    }
+    for (size_t i = 0; i + 1 < n; ++i)
+        if (!(s[i + 1] > s[i])) throw std::invalid_argument("time-optimal profile: breakpoints closer than the grid");
+    rest_.assign(n, false);
+    for (size_t i = 0; i < n; ++i) rest_[i] = pinned_[i] == 0.0;
+
+    // The path at the grid points (both sides of a breakpoint) and inside each interval.
+    right.resize(n);
+    left.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+        right[i] = point_data(model, path(s[i]));
+        left[i] = breaks[i] ? point_data(model, path(s[i] - 1e-9 * std::max(1.0, std::abs(s[i])))) : right[i];
+    }
+    sample_begin_.assign(n, 0);
+    for (size_t i = 0; i + 1 < n; ++i) {
+        sample_begin_[i] = sample_theta_.size();
+        std::vector<double> thetas = {0.25, 0.5, 0.75};
+        // Next to a rest point the speed grows like sqrt(s): sample densely towards it.
+        if (rest_[i]) thetas.insert(thetas.begin(), {1.0 / 1024, 1.0 / 256, 1.0 / 64, 1.0 / 16});
+        if (rest_[i + 1]) thetas.insert(thetas.end(), {1.0 - 1.0 / 16, 1.0 - 1.0 / 64, 1.0 - 1.0 / 256, 1.0 - 1.0 / 1024});
+        for (double th : thetas) {
+            sample_theta_.push_back(th);
+            sample_point_.push_back(point_data(model, path(s[i] + th * (s[i + 1] - s[i]))));
+        }
+    }
+    sample_begin_[n - 1] = sample_theta_.size();
+    factors_.assign(n - 1, Factors{});
+}
+
+void Solver::run() {
+    for (passes = 1; passes <= kMaxPasses; ++passes) {
+        backward();
+        forward();
+        if (!tighten()) break;
+    }
+    passes = std::min(passes, kMaxPasses);
+    for (const Factors& f : factors_) smallest_factor = std::min(smallest_factor, f.smallest());
+}
+
+void Solver::backward() {
+    const size_t n = s.size();
+    k.assign(n, Interval{0.0, 0.0});
+    const double x_end = pinned_.back();
+    k[n - 1] = {x_end, x_end};
+    const double end_limit = std::min(dynamic_limit(lim, left[n - 1], x_end), [&] {
+        double cap = kInf;
+        if (lim.velocity)
+            for (int j = 0; j < 2; ++j)
+                if (left[n - 1].dq[j] != 0.0) cap = std::min(cap, sq(lim.vmax[j] / left[n - 1].dq[j]));
+        return cap;
+    }());
+    if (x_end > end_limit * (1.0 + 1e-9))
+        throw TaskFailure("time-optimal profile: the end speed " + format_significant(std::sqrt(x_end)) +
+                          " violates the limits at the end of the path (at most " + format_significant(std::sqrt(end_limit)) + " there)");
+    IntervalRows ir;
+    double guess = x_end;
+    for (size_t i = n - 1; i-- > 0;) {
+        rows_of(i, ir);
+        k[i] = controllable(ir, k[i + 1], std::max(guess, k[i + 1].hi));
+        if (k[i].empty())
+            throw TaskFailure("time-optimal profile: no motion satisfies the limits at s = " + format_significant(s[i]) +
+                              (std::isnan(pinned_[i + 1]) || i + 2 == n
+                                   ? std::string(" (are the torque limits too low to hold the arm?)")
+                                   : " (the path speed " + format_significant(std::sqrt(pinned_[i + 1])) + " asked at s = " +
+                                         format_significant(s[i + 1]) + " cannot be reached or left within the limits)"));
+        if (!std::isnan(pinned_[i]) && i > 0) {
+            const double v = pinned_[i];
+            if (v > k[i].hi * (1.0 + 1e-9) || v < k[i].lo * (1.0 - 1e-9))
+                throw TaskFailure("time-optimal profile: the path speed " + format_significant(std::sqrt(v)) + " asked at s = " +
+                                  format_significant(s[i]) + " cannot be brought to the end within the limits (possible there: " +
+                                  format_significant(std::sqrt(std::max(k[i].lo, 0.0))) + " to " +
+                                  format_significant(std::sqrt(k[i].hi)) + ")");
+            k[i] = {v, v};
+        }
+        guess = k[i].hi;
+    }
+    const double x_start = pinned_.front();
+    if (x_start > k[0].hi * (1.0 + 1e-9) || x_start < k[0].lo * (1.0 - 1e-9))
+        throw TaskFailure("time-optimal profile: a start at path speed " + format_significant(std::sqrt(x_start)) +
+                          " cannot be brought to the end within the limits (possible: " +
+                          format_significant(std::sqrt(std::max(k[0].lo, 0.0))) + " to " + format_significant(std::sqrt(k[0].hi)) + ")");
+}
+
+void Solver::forward() {
+    const size_t n = s.size();
+    x.assign(n, 0.0);
+    u.assign(n, 0.0);
+    t.assign(n, 0.0);
+    x[0] = std::clamp(pinned_.front(), k[0].lo, k[0].hi);
+    IntervalRows ir;
+    IntervalLp lp;
+    for (size_t i = 0; i + 1 < n; ++i) {
+        rows_of(i, ir);
+        const double delta = s[i + 1] - s[i];
+        double y = largest_y(ir, x[i], k[i + 1].lo, k[i + 1].hi);
+        if (y < 0.0) {
+            // x_i lies in K_i, so some u is admissible; on the boundary of K_i rounding can leave none
+            // exactly: the largest u of the linearised limits is then within rounding of them.
+            linearise(ir, x[i], k[i + 1].hi, k[i + 1], std::max(k[i + 1].hi, 1e-12), lp);
+            const Interval us = feasible_u(lp, x[i]);
+            const double ui = us.empty() ? 0.5 * (us.lo + us.hi) : us.hi;
+            y = std::clamp(x[i] + 2.0 * delta * (std::isfinite(ui) ? ui : 0.0), k[i + 1].lo, k[i + 1].hi);
+        }
+        x[i + 1] = std::max(y, 0.0);
+        if (!std::isnan(pinned_[i + 1])) x[i + 1] = pinned_[i + 1];
+        u[i] = (x[i + 1] - x[i]) / (2.0 * delta);
+        const double v_sum = std::sqrt(x[i]) + std::sqrt(x[i + 1]);
+        // The path speed is 0 at both ends of an interval only where the limits allow no motion at all
+        // (e.g. a velocity limit so small that its square underflows): the arm would never get there.
+        if (!(v_sum > 0.0) || !std::isfinite(2.0 * delta / v_sum))
+            throw TaskFailure("time-optimal profile: the limits allow no motion along the path at s = " +
+                              format_significant(s[i]) + " (the largest path speed there is 0); check robot.max_velocity, "
+                              "max_acceleration and max_torque");
+        t[i + 1] = t[i] + 2.0 * delta / v_sum;
+    }
+    u[n - 1] = u[n - 2];
+}
+
+// Checks each interval's limits between its grid points (x is linear in s there) and tightens, on that
+// interval only, each limit that is exceeded.
+bool Solver::tighten() {
+    const size_t n = s.size();
+    bool any = false;
+    constexpr int kLimits = 10;  // torque j upper/lower, acceleration j upper/lower, velocity j
+    constexpr int kMaxSamples = 16;
+    double theta[kMaxSamples];
+    double value[kLimits][kMaxSamples];
+    for (size_t i = 0; i + 1 < n; ++i) {
+        const size_t b = sample_begin_[i], e = sample_begin_[i + 1];
+        const int m = static_cast<int>(e - b) + 2;
+        const double xi = x[i], xe = x[i + 1], ui = u[i];
+        // The Coulomb friction at both ends: the torque between them is bounded with the worse of the two
+        // where the rows do so.
+        double coulomb0[2], coulomb1[2];
+        bool cross[2][2];
+        for (int j = 0; j < 2; ++j) {
+            coulomb0[j] = lim.fc[j] * std::tanh(right[i].dq[j] * std::sqrt(xi) * lim.inv_eps);
+            coulomb1[j] = lim.fc[j] * std::tanh(left[i + 1].dq[j] * std::sqrt(xe) * lim.inv_eps);
+            for (int side = 0; side < 2; ++side)
+                cross[j][side] = needs_cross(lim, j, side == 0 ? 1.0 : -1.0, right[i].dq[j], left[i + 1].dq[j], rest_[i], rest_[i + 1]);
+        }
+        for (int h = 0; h < m; ++h) {
+            const double th = h == 0 ? 0.0 : h == m - 1 ? 1.0 : sample_theta_[b + static_cast<size_t>(h) - 1];
+            const PointData& p = h == 0 ? right[i] : h == m - 1 ? left[i + 1] : sample_point_[b + static_cast<size_t>(h) - 1];
+            theta[h] = th;
+            const double xs = h == 0 ? xi : h == m - 1 ? xe : xi + th * (xe - xi), w = std::sqrt(std::max(xs, 0.0));
+            for (int j = 0; j < 2; ++j) {
+                const double qd = p.dq[j] * w;
+                const double coulomb = lim.fc[j] != 0.0 ? lim.fc[j] * std::tanh(qd * lim.inv_eps) : 0.0;
+                const double rest = p.a[j] * ui + p.b[j] * xs + p.c[j] + lim.fv[j] * qd;  // all but Coulomb
+                const double upper = cross[j][0] ? std::max(coulomb0[j], coulomb1[j]) : coulomb;
+                const double lower = cross[j][1] ? std::min(coulomb0[j], coulomb1[j]) : coulomb;
+                value[2 * j][h] = rest + upper;
+                value[2 * j + 1][h] = -(rest + lower);
+                const double qdd = p.dq[j] * ui + p.ddq[j] * xs;
+                value[4 + 2 * j][h] = qdd;
+                value[4 + 2 * j + 1][h] = -qdd;
+                value[8 + j][h] = std::abs(qd);
+            }
+        }
+        Factors& f = factors_[i];
+        auto check = [&](int l, double limit, double& factor) {
+            const double ratio = estimated_maximum(theta, value[l], m) / limit;
+            if (!(ratio > 1.0 + kBetweenTolerance)) return;
+            factor *= std::max(0.5, 1.0 - 1.5 * (ratio - 1.0) - 1e-9);
+            any = true;
+        };
+        for (int j = 0; j < 2; ++j) {
+            if (lim.torque) check(2 * j, lim.tmax[j], f.torque[j][0]), check(2 * j + 1, lim.tmax[j], f.torque[j][1]);
+            if (lim.acceleration) check(4 + 2 * j, lim.amax[j], f.accel[j][0]), check(4 + 2 * j + 1, lim.amax[j], f.accel[j][1]);
+            if (lim.velocity) check(8 + j, lim.vmax[j], f.velocity[j]);
+        }
+    }
+    return any;
 }
 
 }  // namespace
@@ -191,138 +782,68 @@ TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath&
     const RobotParameters& p = model.parameters();
     if (!p.max_torque && !p.max_velocity && !p.max_acceleration)
         throw std::invalid_argument("a time-optimal profile needs robot.max_torque, max_velocity or max_acceleration");
-    if (!(length > 0.0) || options.grid < 2) throw std::invalid_argument("a time-optimal profile needs a path and a grid");
-    s_.resize(static_cast<size_t>(options.grid) + 1);
-    for (size_t i = 0; i < s_.size(); ++i) s_[i] = length * static_cast<double>(i) / options.grid;
-    s_.back() = length;
-    // Move the nearest inner grid point onto each breakpoint.
-    breaks_.assign(s_.size(), false);
-    for (double b : options.breakpoints) {
-        if (!(b > 0.0 && b < length)) continue;
-        const size_t i = std::clamp<size_t>(static_cast<size_t>(std::lround(b / length * options.grid)), 1, s_.size() - 2);
-        s_[i] = b;
-        breaks_[i] = true;
-    }
-    // Viscous friction is linearised around the previous solution's speed: a few passes.
-    const bool viscous = !p.friction.viscous.isZero(0.0) && p.max_torque;
-    std::vector<double> hint(s_.size(), 0.0);
-    double scale = 1.0;
-    for (int pass = 0; pass < 8; ++pass) {
-        solve(model, path, options, scale, hint);
-        // The limits hold at the grid points; check them in between, over continuous time, and tighten
-        // them when the profile overshoots there.
-        const ContinuousScan scan(
-            [&](double t) {
-                const ScalarState st = at(t);
-                const JointPathPoint jp = path(st.s);
-                MotionState m;
-                m.t = t;
-                m.q = jp.q;
-                m.qd = jp.dq * st.sd;
-                m.qdd = jp.dq * st.sdd + jp.ddq * (st.sd * st.sd);
-                m.tau = inverse_dynamics(model, m.q, m.qd, m.qdd);
-                return m;
-            },
-            t_, ScanOptions{2, ScanOptions{}.max_joint_step, ScanOptions{}.max_points});
-        const double worst = largest_limit_ratio(model, scan);
-        const bool hint_settled = !viscous || pass >= 2;
-        if (worst <= 1.0 + 1e-7 && hint_settled) break;
-        if (worst > 1.0 + 1e-7) scale *= std::max(0.5, 1.0 - 1.5 * (worst - 1.0) - 1e-9);
-        for (size_t i = 0; i < s_.size(); ++i) hint[i] = std::sqrt(x_[i]);
-    }
-    scale_ = scale;
-}
-
-void TimeOptimalProfile::solve(const RobotModel& model, const JointPath& path, const TimeOptimalOptions& options,
-                               double scale, const std::vector<double>& hint) {
-    const RobotParameters& rp = model.parameters();
-    const size_t n = s_.size();
-    std::vector<JointPathPoint> points(n);
-    std::vector<PointLimits> base(n);  // the limits at each point (right-hand limits at a breakpoint)
-    std::vector<std::pair<size_t, PointLimits>> left;  // the left-hand limits at breakpoints
-    std::vector<Interval> own(n);
-    for (size_t i = 0; i < n; ++i) {
-        points[i] = path(s_[i]);
-        base[i] = constraints_at(model, points[i], scale, hint[i]);
-        if (breaks_[i])
-            left.emplace_back(i, constraints_at(model, path(s_[i] - 1e-9 * std::max(1.0, std::abs(s_[i]))), scale, hint[i]));
-        own[i] = feasible_x(base[i]);
-    }
-    auto limits_left_of = [&](size_t i) -> const PointLimits& {
-        if (breaks_[i])
-            for (const auto& [at, limits] : left)
-                if (at == i) return limits;
-        return base[i];
-    };
-    // Backward pass: controllable sets K_i.
-    std::vector<Interval> k(n);
-    const double x_end = options.v1 * options.v1, x_start = options.v0 * options.v0;
-    k[n - 1] = {x_end, x_end};
-    if (own[n - 1].empty() || x_end > own[n - 1].hi * (1 + 1e-12) || x_end < own[n - 1].lo)
-        throw TaskFailure("time-optimal profile: the end speed violates the limits at the end of the path [" + format_significant(own[n - 1].lo) + ", " + format_significant(own[n - 1].hi) + "]");
-    // Each interval holds the limits at both of its ends with its one u (first-order interpolation in
-    // the paper's terms), so that between grid points they are exceeded by O(delta^2) only.
-    auto interval_constraints = [&](size_t i) {
-        PointConstraints pc;
-        pc.add_all(base[i]);
-        pc.add_end(limits_left_of(i + 1), s_[i + 1] - s_[i]);
-        return pc;
-    };
-    for (size_t i = n - 1; i-- > 0;) {
-        PointConstraints pc = interval_constraints(i);
-        const double delta = s_[i + 1] - s_[i];
-        pc.add(2.0 * delta, 1.0, k[i + 1].hi);     // x + 2 delta u <= K_{i+1}.hi
-        pc.add(-2.0 * delta, -1.0, -k[i + 1].lo);  // x + 2 delta u >= K_{i+1}.lo
-        k[i] = feasible_x(pc);
-        if (k[i].empty())
-            throw TaskFailure("time-optimal profile: no motion satisfies the limits at s = " + format_significant(s_[i]) +
-                              " (are the torque limits too low to hold the arm?)");
-    }
-    if (x_start > k[0].hi * (1 + 1e-9) || x_start < k[0].lo * (1 - 1e-9))
-        throw TaskFailure("time-optimal profile: the start speed cannot be brought to the end within the limits");
-    // Forward pass: the largest admissible u that keeps x_{i+1} controllable.
-    x_.assign(n, 0.0);
-    u_.assign(n, 0.0);
-    t_.assign(n, 0.0);
-    x_[0] = std::clamp(x_start, k[0].lo, k[0].hi);
-    for (size_t i = 0; i + 1 < n; ++i) {
-        PointConstraints pc = interval_constraints(i);
-        const double delta = s_[i + 1] - s_[i];
-        pc.add(2.0 * delta, 1.0, k[i + 1].hi);
-        pc.add(-2.0 * delta, -1.0, -k[i + 1].lo);
-        // x_i lies in K_i, so some u is admissible; on the boundary of K_i rounding can leave the interval
-        // empty by a hair, and the midpoint of the two crossing bounds is then the admissible u.
-        const Interval u = feasible_u(pc, x_[i]);
-        const double ui = u.empty() ? 0.5 * (u.lo + u.hi) : u.hi;
-        x_[i + 1] = std::clamp(x_[i] + 2.0 * delta * ui, k[i + 1].lo, k[i + 1].hi);
-        x_[i + 1] = std::max(x_[i + 1], 0.0);
-        u_[i] = (x_[i + 1] - x_[i]) / (2.0 * delta);  // consistent with the clamped x
-        const double v_sum = std::sqrt(x_[i]) + std::sqrt(x_[i + 1]);
-        // The path speed is 0 at both ends of an interval only where the limits allow no motion at all
-        // (e.g. a velocity limit so small that its square underflows): the arm would never get there.
-        if (!(v_sum > 0.0) || !std::isfinite(2.0 * delta / v_sum))
-            throw TaskFailure("time-optimal profile: the limits allow no motion along the path at s = " +
-                              format_significant(s_[i]) + " (the largest path speed there is 0); check robot.max_velocity, "
-                              "max_acceleration and max_torque");
-        t_[i + 1] = t_[i] + 2.0 * delta / v_sum;
-    }
-    u_[n - 1] = u_[n - 2];
+    if (!(length > 0.0) || (options.grid_points.empty() && options.grid < 2))
+        throw std::invalid_argument("a time-optimal profile needs a path and a grid");
+    if (!(options.v0 >= 0.0) || !(options.v1 >= 0.0) || !std::isfinite(options.v0) || !std::isfinite(options.v1))
+        throw std::invalid_argument("a time-optimal profile needs finite end speeds >= 0");
+    Solver solver(model, path, length, options);
+    solver.run();
+    s_ = std::move(solver.s);
+    x_ = std::move(solver.x);
+    u_ = std::move(solver.u);
+    t_ = std::move(solver.t);
+    scale_ = solver.smallest_factor;
+    passes_ = solver.passes;
 
     // The phase plane and the limit closest to binding at each point.
+    const size_t n = s_.size();
     phase_.assign(n, PhasePoint{});
+    double mvc = 1.0;
     for (size_t i = 0; i < n; ++i) {
-        const JointPathPoint& jp = points[i];
+        const PointData& pd = solver.right[i];
         PhasePoint& ph = phase_[i];
         ph.s = s_[i];
         ph.sd = std::sqrt(x_[i]);
         ph.sd_velocity = kInf;
-        if (rp.max_velocity)
+        if (p.max_velocity)
             for (int j = 0; j < 2; ++j)
-                if (jp.dq[j] != 0.0) ph.sd_velocity = std::min(ph.sd_velocity, (*rp.max_velocity)[j] * scale / std::abs(jp.dq[j]));
-        ph.sd_dynamic = std::sqrt(std::max(own[i].hi, 0.0));
-        ph.sd_controllable = std::sqrt(std::max(k[i].hi, 0.0));
-        ph.binding = most_used_limit(model, jp.q, jp.dq * ph.sd, jp.dq * u_[i] + jp.ddq * x_[i]).limit;
+                if (pd.dq[j] != 0.0) ph.sd_velocity = std::min(ph.sd_velocity, (*p.max_velocity)[j] / std::abs(pd.dq[j]));
+        mvc = dynamic_limit(solver.lim, pd, std::isfinite(mvc) && mvc > 0.0 ? mvc : std::max(solver.k[i].hi, 1.0));
+        ph.sd_dynamic = std::sqrt(std::max(mvc, 0.0));
+        ph.sd_controllable = std::sqrt(std::max(solver.k[i].hi, 0.0));
+        ph.binding = most_used_limit(model, pd.q, pd.dq * ph.sd, pd.dq * u_[i] + pd.ddq * x_[i]);
     }
+}
+
+TimeOptimalProfile TimeOptimalProfile::part(double s_begin, double s_end, double scale) const {
+    auto index_of = [&](double v) {
+        const auto it = std::lower_bound(s_.begin(), s_.end(), v);
+        size_t i = static_cast<size_t>(it - s_.begin());
+        if (i > 0 && (i == s_.size() || v - s_[i - 1] < s_[i] - v)) --i;
+        return i;
+    };
+    const size_t a = index_of(s_begin), b = index_of(s_end);
+    if (!(b > a) || !(scale > 0.0)) throw std::invalid_argument("TimeOptimalProfile::part: an empty part");
+    TimeOptimalProfile p;
+    const double s0 = s_[a], t0 = t_[a];
+    for (size_t i = a; i <= b; ++i) {
+        p.s_.push_back((s_[i] - s0) * scale);
+        p.x_.push_back(x_[i] * scale * scale);
+        p.u_.push_back(u_[i] * scale);
+        p.t_.push_back(t_[i] - t0);
+        PhasePoint ph = phase_[i];
+        ph.s = (ph.s - s0) * scale;
+        ph.sd *= scale;
+        ph.sd_velocity *= scale;
+        ph.sd_dynamic *= scale;
+        ph.sd_controllable *= scale;
+        p.phase_.push_back(ph);
+    }
+    p.s_.back() = (s_[b] - s0) * scale;
+    p.u_.back() = p.u_[p.u_.size() - 2];
+    p.scale_ = scale_;
+    p.passes_ = passes_;
+    return p;
 }
 
 ScalarState TimeOptimalProfile::at(double t) const {

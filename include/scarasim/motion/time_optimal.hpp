@@ -1,19 +1,24 @@
 // Time-optimal time scaling along a fixed path: the fastest s(t) under joint torque, velocity and
-// acceleration limits with the full dynamics, by reachability analysis (TOPP-RA: Pham & Pham,
-// "A New Approach to Time-Optimal Path Parameterization Based on Reachability Analysis", IEEE T-RO 2018),
-// implemented here from the paper's method.
+// acceleration limits with the full dynamics and the exact friction, by reachability analysis (TOPP-RA:
+// Pham & Pham, "A New Approach to Time-Optimal Path Parameterization Based on Reachability Analysis",
+// IEEE T-RO 2018), implemented here from the paper's method with friction treated exactly.
 //
 // On a grid s_0 .. s_N of the path, with x = sd^2 and u = sdd constant on each interval
-// (x_{i+1} = x_i + 2 (s_{i+1} - s_i) u_i), every limit is linear in (u, x):
-//   tau = a(s) u + b(s) x + c(s),  a = M q',  b = M q'' + b(q, q'),  c = g(q) + Coulomb friction,
-//   qd = q' sd (|q'_j| sd <= vmax_j: x <= (vmax_j / |q'_j|)^2),  qdd = q' u + q'' x,
-// with q' = dq/ds, q'' = d2q/ds2. A backward pass computes the controllable sets K_i (the x from which
-// the end can still be reached), a forward pass takes the largest admissible u at each point.
+// (x_{i+1} = x_i + 2 (s_{i+1} - s_i) u_i), the limits at a grid point are
+//   tau = a(s) u + b(s) x + c(s) + f(q'(s) sqrt(x)),  a = M q',  b = M q'' + b(q, q'),  c = g(q),
+//   f(qd) = F_v qd + F_c tanh(qd / eps) (the model's friction_torque),  |tau_j| <= tau_max_j,
+//   |q'_j| sqrt(x) <= vmax_j,  |q'_j u + q''_j x| <= amax_j,
+// with q' = dq/ds, q'' = d2q/ds2. Each interval holds them at both of its ends with its one u; for a
+// fixed x the admissible u is an exact interval. A backward pass computes the controllable sets K_i
+// (the x from which the end can still be reached), a forward pass takes the largest admissible u at
+// each point; the limits are then checked between grid points and, where one is exceeded there, that
+// limit alone is tightened on that interval.
 #pragma once
 
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scarasim/core/enum_names.hpp"
@@ -37,6 +42,13 @@ struct TimeOptimalOptions {
     /// Path positions where q'' may jump (the joints between path pieces); grid points are placed
     /// there, and the path is evaluated on both sides of them.
     std::vector<double> breakpoints;
+    /// The grid itself when given [path unit]: increasing from 0 to the length (`grid` is then not used),
+    /// e.g. one uniform grid per segment of a path blended from several. A breakpoint moves the grid
+    /// point nearest to it onto it.
+    std::vector<double> grid_points;
+    /// Path speeds prescribed at inner points of the path: {s [path unit], speed [path unit / s]}; the
+    /// grid point nearest to each s is moved onto it.
+    std::vector<std::pair<double, double>> speeds;
 };
 
 /// The limits a time-optimal profile is held to.
@@ -76,16 +88,25 @@ public:
     /// The grid times: u = sdd is constant between them.
     const std::vector<double>& breakpoints() const { return t_; }
     const std::vector<PhasePoint>& phase() const { return phase_; }
-    /// How much the limits were tightened so that they hold between grid points too (1 = not at all).
+    /// The grid positions [path unit].
+    const std::vector<double>& grid() const { return s_; }
+    /// The most any limit was tightened on an interval so that it holds between grid points too
+    /// (1 = not at all; e.g. 0.99999 where one limit was lowered by 1e-5 on some interval).
     double limit_scale() const { return scale_; }
+    /// Solve passes (each a backward and a forward pass) it took until every limit held between grid
+    /// points.
+    int passes() const { return passes_; }
+
+    /// The part between the grid points nearest to s_begin and s_end as a profile of its own, along the
+    /// path coordinate s' = (s - s_begin) scale from time 0 (one segment of a path blended from several).
+    TimeOptimalProfile part(double s_begin, double s_end, double scale = 1.0) const;
 
 private:
-    void solve(const RobotModel& model, const JointPath& path, const TimeOptimalOptions& options, double scale,
-               const std::vector<double>& speed_hint);
+    TimeOptimalProfile() = default;
     std::vector<double> s_, x_, u_, t_;
-    std::vector<bool> breaks_;  ///< grid points on a breakpoint
     std::vector<PhasePoint> phase_;
     double scale_ = 1.0;
+    int passes_ = 0;
 };
 
 }  // namespace scarasim
