@@ -20,42 +20,19 @@
 #include "scarasim/io/input_file.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/io/task_file.hpp"
+#include "binary_support.hpp"
+#include "json_support.hpp"
 
 namespace fs = std::filesystem;
 
 namespace scarasim {
 namespace {
 
-const std::string kBinary = SCARASIM_BINARY;
-const std::string kSource = SCARASIM_SOURCE_DIR;
-
-std::string quote(const std::string& s) {
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
-}
-
-struct Result {
-    int code;
-    std::string out;  // stdout and stderr together
-};
+using namespace scarasim::test;
 
 // Runs the binary in `cwd` with stdin closed, so that nothing can wait for input.
 Result scarasim(const std::string& args, const fs::path& cwd) {
-    const std::string command = "cd " + quote(cwd.string()) + " && " + quote(kBinary) + " " + args + " 2>&1 </dev/null";
-    FILE* pipe = popen(command.c_str(), "r");
-    EXPECT_NE(pipe, nullptr);
-    std::string out;
-    std::array<char, 4096> buffer{};
-    size_t n;
-    while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) out.append(buffer.data(), n);
-    const int status = pclose(pipe);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-std::string slurp(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return std::string(std::istreambuf_iterator<char>(in), {});
+    return run_shell("cd " + quote(cwd.string()) + " && " + quote(kBinary) + " " + args + " 2>&1 </dev/null");
 }
 
 std::string repeat(const std::string& s, size_t n) {
@@ -94,23 +71,8 @@ std::string garbage(size_t n, bool with_nul) {
     return s;
 }
 
-class HostileInput : public ::testing::Test {
+class HostileInput : public TempFolderTest {
 protected:
-    fs::path dir;
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir = fs::temp_directory_path() / ("scarasim-hostile-" + std::to_string(getpid()) + "-" + info->name());
-        fs::remove_all(dir);
-        fs::create_directories(dir);
-    }
-    void TearDown() override {
-        if (!HasFailure()) fs::remove_all(dir);
-    }
-    fs::path write(const std::string& name, const std::string& text) const {
-        const fs::path p = dir / name;
-        std::ofstream(p, std::ios::binary) << text;
-        return p;
-    }
     // Every error of the command line starts "scarasim: error: ", and none is an internal error.
     static void expect_clean_error(const Result& r, const std::string& what) {
         EXPECT_EQ(r.code, 2) << what << ": " << r.out;
@@ -466,6 +428,12 @@ TEST(JsonOutput, StringsAreValidUtf8WhateverTheInput) {
     EXPECT_NE(text.find("ok \xc3\xa9 \xf0\x9f\x98\x80 \"q\" \\"), std::string::npos);  // valid UTF-8 kept as it is
     EXPECT_EQ(invalid_utf8_offset(text), std::string::npos);
     EXPECT_TRUE(parsed.contains("k\xEF\xBF\xBDy"));
+    // The whole value: one U+FFFD for each byte that is not valid UTF-8, everything else as it was.
+    const std::string R = "\xEF\xBF\xBD";
+    EXPECT_EQ(text, "caf" + R + " \x01\x1f tab\t " + R + R + " " + R + R + " " + R + R + R + " " + R + R + R + R +
+                        " ok \xc3\xa9 \xf0\x9f\x98\x80 \"q\" \\");
+    EXPECT_EQ(parsed.at("k\xEF\xBF\xBDy"), 1.0);
+    EXPECT_EQ(parsed.size(), 2u);
 }
 
 TEST_F(HostileInput, SummaryJsonIsValidUtf8ForALatin1FileName) {
@@ -475,9 +443,16 @@ TEST_F(HostileInput, SummaryJsonIsValidUtf8ForALatin1FileName) {
     EXPECT_EQ(r.code, 1) << r.out;
     const std::string summary = slurp(dir / "out" / "summary.json");
     nlohmann::json parsed;
-    ASSERT_NO_THROW(parsed = nlohmann::json::parse(summary)) << summary;
-    EXPECT_EQ(parsed["status"], "failed");
+    ASSERT_TRUE(test::parse_json_file(dir / "out" / "summary.json", parsed));
+    EXPECT_TRUE(test::is_summary(parsed));
+    EXPECT_EQ(parsed.at("status"), "failed");
+    EXPECT_EQ(parsed.at("exit_code"), 1);
     EXPECT_EQ(invalid_utf8_offset(summary), std::string::npos);
+    // The Latin-1 byte 0xE9 of the name is U+FFFD (EF BF BD) wherever the name appears, the rest kept.
+    EXPECT_EQ(parsed.at("file"), "caf\xEF\xBF\xBD.yaml");
+    const std::string error = parsed.at("error");
+    EXPECT_EQ(error.rfind("caf\xEF\xBF\xBD.yaml:1: start.xy: point (0.9, 0) is outside the workspace", 0), 0u) << error;
+    EXPECT_EQ(parsed.at("task"), "caf\xEF\xBF\xBD");  // the default name: the file's stem
 }
 
 // ---------------------------------------------------------------- the shared reader

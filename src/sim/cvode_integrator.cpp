@@ -2,7 +2,6 @@
 
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
@@ -11,65 +10,61 @@
 
 #include "small_dense_solver.hpp"
 #include "small_vector_operations.hpp"
+#include "sundials_compat.hpp"
 
 namespace scarasim {
 
 namespace {
 
-void check_flag(int flag, const char* call, const std::string& detail = {}) {
-    if (flag < 0)
-        throw std::runtime_error(std::string(call) + " failed with flag " + std::to_string(flag) +
-                                 (detail.empty() ? "" : ": " + detail));
-}
-
-template <typename T>
-T* check_pointer(T* pointer, const char* call) {
-    if (pointer == nullptr) throw std::runtime_error(std::string(call) + " returned no object");
-    return pointer;
-}
+using sundials_compat::check_flag;
+using sundials_compat::check_pointer;
+using sundials_compat::ContextObject;
+using sundials_compat::LinearSolverObject;
+using sundials_compat::MatrixObject;
+using sundials_compat::VectorObject;
+using sundials_compat::real;
 
 // Owners of each SUNDIALS object, released in reverse order of creation.
 struct ContextDeleter { void operator()(SUNContext c) const { SUNContext_Free(&c); } };
-struct VectorDeleter { void operator()(_generic_N_Vector* v) const { N_VDestroy(v); } };
-struct MatrixDeleter { void operator()(_generic_SUNMatrix* m) const { SUNMatDestroy(m); } };
-struct SolverDeleter { void operator()(_generic_SUNLinearSolver* s) const { SUNLinSolFree(s); } };
+struct VectorDeleter { void operator()(N_Vector v) const { N_VDestroy(v); } };
+struct MatrixDeleter { void operator()(SUNMatrix m) const { SUNMatDestroy(m); } };
+struct SolverDeleter { void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); } };
 struct CvodeDeleter { void operator()(void* mem) const { CVodeFree(&mem); } };
 
 }  // namespace
 
 struct CvodeIntegrator::Impl {
     OdeSystem& system;
-    std::unique_ptr<_SUNContext, ContextDeleter> context;
-    std::unique_ptr<_generic_N_Vector, VectorDeleter> y;
-    std::unique_ptr<_generic_SUNMatrix, MatrixDeleter> matrix;
-    std::unique_ptr<_generic_SUNLinearSolver, SolverDeleter> solver;
+    sundials_compat::MessageRecorder messages;  // SUNDIALS' last message; outlives the context
+    std::unique_ptr<ContextObject, ContextDeleter> context;
+    std::unique_ptr<VectorObject, VectorDeleter> y;
+    std::unique_ptr<MatrixObject, MatrixDeleter> matrix;
+    std::unique_ptr<LinearSolverObject, SolverDeleter> solver;
     std::unique_ptr<void, CvodeDeleter> cvode;
-    std::string last_error;
     bool initialised = false;
     double rtol, atol;
     int method;
     long max_steps = 100000;
+    IntegratorStats before_restarts;  ///< what CVODE counted before its last restart
 
     explicit Impl(OdeSystem& s) : system(s) {}
 
-    static int rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
+    static int rhs(real t, N_Vector y, N_Vector ydot, void* user) {
         static_cast<Impl*>(user)->system.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
         return 0;
     }
-    static int roots(realtype t, N_Vector y, realtype* g, void* user) {
+    static int roots(real t, N_Vector y, real* g, void* user) {
         static_cast<Impl*>(user)->system.roots(t, N_VGetArrayPointer(y), g);
         return 0;
-    }
-    static void on_error(int, const char* module, const char* function, char* message, void* user) {
-        static_cast<Impl*>(user)->last_error = std::string(module) + "/" + function + ": " + message;
     }
 };
 
 CvodeIntegrator::CvodeIntegrator(OdeSystem& system, Method method, double rtol, double atol)
     : impl_(std::make_unique<Impl>(system)) {
     SUNContext context = nullptr;
-    check_flag(SUNContext_Create(nullptr, &context), "SUNContext_Create");
+    check_flag(sundials_compat::create_context(&context), "SUNContext_Create");
     impl_->context.reset(context);
+    impl_->messages.listen_to(context);
     impl_->rtol = rtol;
     impl_->atol = atol;
     impl_->method = method == Method::bdf ? CV_BDF : CV_ADAMS;
@@ -91,7 +86,8 @@ void CvodeIntegrator::reset(double t0, const double* y0) {
     std::copy(y0, y0 + d.system.size(), N_VGetArrayPointer(d.y.get()));
     d.cvode.reset(check_pointer(CVodeCreate(d.method, d.context.get()), "CVodeCreate"));
     void* mem = d.cvode.get();
-    check_flag(CVodeSetErrHandlerFn(mem, &Impl::on_error, &d), "CVodeSetErrHandlerFn");
+    d.messages.listen_to_cvode(mem);
+    d.before_restarts = {};
     check_flag(CVodeInit(mem, &Impl::rhs, t0, d.y.get()), "CVodeInit");
     check_flag(CVodeSetUserData(mem, &d), "CVodeSetUserData");
     check_flag(CVodeSStolerances(mem, d.rtol, d.atol), "CVodeSStolerances");
@@ -101,12 +97,37 @@ void CvodeIntegrator::reset(double t0, const double* y0) {
     d.initialised = true;
 }
 
+void CvodeIntegrator::restart(double t0, const double* y0) {
+    Impl& d = *impl_;
+    if (!d.initialised) throw std::logic_error("CvodeIntegrator::restart before reset");
+    d.before_restarts = stats();  // CVodeReInit sets CVODE's counters to 0
+    std::copy(y0, y0 + d.system.size(), N_VGetArrayPointer(d.y.get()));
+    check_flag(CVodeReInit(d.cvode.get(), t0, d.y.get()), "CVodeReInit");
+}
+
+void CvodeIntegrator::set_stop_time(double t_stop) {
+    if (!impl_->initialised) throw std::logic_error("CvodeIntegrator::set_stop_time before reset");
+    check_flag(CVodeSetStopTime(impl_->cvode.get(), t_stop), "CVodeSetStopTime");
+}
+
+double CvodeIntegrator::current_time() const {
+    real t = 0.0;
+    check_flag(CVodeGetCurrentTime(impl_->cvode.get(), &t), "CVodeGetCurrentTime");
+    return t;
+}
+
+void CvodeIntegrator::state_at(double t, double* y) const {
+    Impl& d = *impl_;
+    check_flag(CVodeGetDky(d.cvode.get(), t, 0, d.y.get()), "CVodeGetDky");
+    std::copy(N_VGetArrayPointer(d.y.get()), N_VGetArrayPointer(d.y.get()) + d.system.size(), y);
+}
+
 CvodeIntegrator::Outcome CvodeIntegrator::advance(double t_out, double& t, double* y, int* root_signs) {
     Impl& d = *impl_;
     if (!d.initialised) throw std::logic_error("CvodeIntegrator::advance before reset");
-    realtype reached = 0.0;
+    real reached = 0.0;
     const int flag = CVode(d.cvode.get(), t_out, d.y.get(), &reached, CV_NORMAL);
-    check_flag(flag, "CVode", d.last_error);
+    check_flag(flag, "CVode", d.messages.last());
     t = reached;
     std::copy(N_VGetArrayPointer(d.y.get()), N_VGetArrayPointer(d.y.get()) + d.system.size(), y);
     if (flag == CV_ROOT_RETURN) {
@@ -128,6 +149,12 @@ IntegratorStats CvodeIntegrator::stats() const {
     check_flag(CVodeGetNumErrTestFails(mem, &s.error_test_failures), "CVodeGetNumErrTestFails");
     check_flag(CVodeGetNumNonlinSolvConvFails(mem, &s.nonlinear_failures), "CVodeGetNumNonlinSolvConvFails");
     s.rhs_evaluations += lin_rhs;
+    const IntegratorStats& b = impl_->before_restarts;
+    s.steps += b.steps;
+    s.rhs_evaluations += b.rhs_evaluations;
+    s.jacobian_evaluations += b.jacobian_evaluations;
+    s.error_test_failures += b.error_test_failures;
+    s.nonlinear_failures += b.nonlinear_failures;
     return s;
 }
 
