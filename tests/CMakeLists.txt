@@ -12,6 +12,7 @@ add_executable(scarasim_tests
   test_task_file.cpp
   test_planner.cpp
   test_time_optimal.cpp
+  test_time_optimal_reference.cpp
   test_plan_check.cpp
   test_simulation.cpp
   test_sundials_parts.cpp

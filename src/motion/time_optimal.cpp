@@ -141,18 +141,19 @@ struct IntervalRows {
 };
 
 // The Coulomb term at the other end's speed is needed where it changes quickly within the interval
-// (a joint reversing, or leaving or coming to rest): the torque between the grid points is then bounded
-// by the worse of the two ends' Coulomb friction. Next to a rest point, only on the side that friction
-// pushes towards (on the other side the change happens at the rest point itself).
-bool needs_cross(const Limits& lim, int j, double sigma, double d0, double d1, bool rest_start, bool rest_end) {
-    if (!lim.torque || lim.fc[j] == 0.0) return false;
+// (`quick`: a joint reversing, or leaving or coming to rest, faster than the check between grid points
+// resolves): the torque between the grid points is then bounded by the worse of the two ends' Coulomb
+// friction. Next to a rest point, only on the side that friction pushes towards (on the other side the
+// change happens at the rest point itself).
+bool needs_cross(const Limits& lim, int j, double sigma, double d0, double d1, bool rest_start, bool rest_end, bool quick) {
+    if (!quick || !lim.torque || lim.fc[j] == 0.0) return false;
     if (rest_start && sigma * d1 < 0.0) return false;
     if (rest_end && sigma * d0 < 0.0) return false;
     return true;
 }
 
 void build_rows(const Limits& lim, const PointData& s, const PointData& e, double delta, const Factors& f,
-                bool rest_start, bool rest_end, IntervalRows& ir) {
+                bool rest_start, bool rest_end, unsigned quick, IntervalRows& ir) {
     ir.n = 0;
     ir.delta = delta;
     ir.inv_eps = lim.inv_eps;
@@ -169,7 +170,7 @@ void build_rows(const Limits& lim, const PointData& s, const PointData& e, doubl
                 Row end{sigma * e.a[j] * h, 0.0, sigma * e.b[j], sigma * e.c[j] - t, tol, {}, full};
                 ir.row[ir.n++] = start;
                 ir.row[ir.n++] = end;
-                if (needs_cross(lim, j, sigma, s.dq[j], e.dq[j], rest_start, rest_end)) {
+                if (needs_cross(lim, j, sigma, s.dq[j], e.dq[j], rest_start, rest_end, quick & (1u << j))) {
                     const FrictionRef viscous{lim.fv[j] != 0.0 ? j : -1, sigma * lim.fv[j], 0.0};
                     const FrictionRef coulomb{j, 0.0, sigma * lim.fc[j]};
                     start.fx = viscous, start.fy = coulomb;
@@ -549,14 +550,18 @@ private:
     void backward();
     void forward();
     bool tighten();  // true where some limit was exceeded between grid points (and is now tightened)
+    bool resolve_coulomb();  // true where the Coulomb bound of an interval was dropped
     void rows_of(size_t i, IntervalRows& ir) const {
-        build_rows(lim, right[i], left[i + 1], s[i + 1] - s[i], factors_[i], rest_[i], rest_[i + 1], ir);
+        build_rows(lim, right[i], left[i + 1], s[i + 1] - s[i], factors_[i], rest_[i], rest_[i + 1], quick_[i], ir);
     }
 
     const RobotModel& model_;
     std::vector<double> pinned_;  // x prescribed at each grid point (NaN: free)
     std::vector<bool> rest_;      // x prescribed 0
     std::vector<Factors> factors_;
+    // Per interval, the joints (bits) whose Coulomb friction may change faster than the check between
+    // grid points resolves: all at first, then those where the first solution says so.
+    std::vector<unsigned> quick_;
     // Points inside each interval where the limits are checked: theta in (0, 1) of its length.
     std::vector<size_t> sample_begin_;
     std::vector<double> sample_theta_;
@@ -565,7 +570,7 @@ private:
 
 Solver::Solver(const RobotModel& model, const JointPath& path, double length, const TimeOptimalOptions& options)
     : lim(limits_of(model)), model_(model) {
-    // The grid.
+    // The grid: uniform or given, with points moved onto the breakpoints and the prescribed speeds.
     if (!options.grid_points.empty()) {
         s = options.grid_points;
         if (s.size() < 3 || s.front() != 0.0 || !std::is_sorted(s.begin(), s.end()) ||
@@ -577,7 +582,7 @@ Solver::Solver(const RobotModel& model, const JointPath& path, double length, co
         for (size_t i = 0; i < s.size(); ++i) s[i] = length * static_cast<double>(i) / options.grid;
         s.back() = length;
     }
-    const size_t n = s.size();
+    size_t n = s.size();
     auto nearest_inner = [&](double b) {
         const size_t hi = static_cast<size_t>(std::lower_bound(s.begin(), s.end(), b) - s.begin());
         size_t i = hi;
@@ -602,6 +607,30 @@ Solver::Solver(const RobotModel& model, const JointPath& path, double length, co
     }
     for (size_t i = 0; i + 1 < n; ++i)
         if (!(s[i + 1] > s[i])) throw std::invalid_argument("time-optimal profile: breakpoints closer than the grid");
+    // Next to a rest point the speed grows like sqrt(s) and friction sets in within a few microseconds:
+    // the intervals there are halved ten times towards it, so that the one whose u must serve both the
+    // rest point and the moving arm is short.
+    {
+        std::vector<double> s2;
+        std::vector<bool> b2;
+        std::vector<double> p2;
+        constexpr int kHalvings = 10;
+        for (size_t i = 0; i < n; ++i) {
+            if (i > 0 && pinned_[i] == 0.0)
+                for (int h = 1; h <= kHalvings; ++h) {
+                    s2.push_back(s[i] - (s[i] - s[i - 1]) * std::ldexp(1.0, -h));
+                    b2.push_back(false), p2.push_back(std::numeric_limits<double>::quiet_NaN());
+                }
+            s2.push_back(s[i]), b2.push_back(breaks[i]), p2.push_back(pinned_[i]);
+            if (i + 1 < n && pinned_[i] == 0.0)
+                for (int h = kHalvings; h >= 1; --h) {
+                    s2.push_back(s[i] + (s[i + 1] - s[i]) * std::ldexp(1.0, -h));
+                    b2.push_back(false), p2.push_back(std::numeric_limits<double>::quiet_NaN());
+                }
+        }
+        s.swap(s2), breaks.swap(b2), pinned_.swap(p2);
+        n = s.size();
+    }
     rest_.assign(n, false);
     for (size_t i = 0; i < n; ++i) rest_[i] = pinned_[i] == 0.0;
 
@@ -626,13 +655,15 @@ Solver::Solver(const RobotModel& model, const JointPath& path, double length, co
     }
     sample_begin_[n - 1] = sample_theta_.size();
     factors_.assign(n - 1, Factors{});
+    quick_.assign(n - 1, 3u);
 }
 
 void Solver::run() {
     for (passes = 1; passes <= kMaxPasses; ++passes) {
         backward();
         forward();
-        if (!tighten()) break;
+        const bool relaxed = passes == 1 && lim.coulomb() && resolve_coulomb();
+        if (!tighten() && !relaxed) break;
     }
     passes = std::min(passes, kMaxPasses);
     for (const Factors& f : factors_) smallest_factor = std::min(smallest_factor, f.smallest());
@@ -717,6 +748,26 @@ void Solver::forward() {
     u[n - 1] = u[n - 2];
 }
 
+// Where the first solution shows a joint's Coulomb friction changing slowly across an interval (less
+// than half the smoothing speed eps) or saturated at both ends, the check between grid points resolves
+// it: the bound by the worse end is dropped there.
+bool Solver::resolve_coulomb() {
+    bool any = false;
+    for (size_t i = 0; i + 1 < s.size(); ++i)
+        for (int j = 0; j < 2; ++j) {
+            if (!(quick_[i] & (1u << j)) || lim.fc[j] == 0.0) continue;
+            const double qd0 = right[i].dq[j] * std::sqrt(x[i]), qd1 = left[i + 1].dq[j] * std::sqrt(x[i + 1]);
+            const double eps = 1.0 / lim.inv_eps;
+            const bool slow = std::abs(qd1 - qd0) <= 0.5 * eps && !rest_[i] && !rest_[i + 1];
+            const bool saturated = qd0 * qd1 > 0.0 && std::min(std::abs(qd0), std::abs(qd1)) > 10.0 * eps;
+            if (!slow && !saturated) continue;
+            quick_[i] &= ~(1u << j);
+            const double c0 = std::tanh(qd0 * lim.inv_eps), c1 = std::tanh(qd1 * lim.inv_eps);
+            if (lim.fc[j] * std::abs(c1 - c0) > 1e-9 * lim.tmax[j]) any = true;
+        }
+    return any;
+}
+
 // Checks each interval's limits between its grid points (x is linear in s there) and tightens, on that
 // interval only, each limit that is exceeded.
 bool Solver::tighten() {
@@ -738,7 +789,8 @@ bool Solver::tighten() {
             coulomb0[j] = lim.fc[j] * std::tanh(right[i].dq[j] * std::sqrt(xi) * lim.inv_eps);
             coulomb1[j] = lim.fc[j] * std::tanh(left[i + 1].dq[j] * std::sqrt(xe) * lim.inv_eps);
             for (int side = 0; side < 2; ++side)
-                cross[j][side] = needs_cross(lim, j, side == 0 ? 1.0 : -1.0, right[i].dq[j], left[i + 1].dq[j], rest_[i], rest_[i + 1]);
+                cross[j][side] = needs_cross(lim, j, side == 0 ? 1.0 : -1.0, right[i].dq[j], left[i + 1].dq[j], rest_[i],
+                                             rest_[i + 1], quick_[i] & (1u << j));
         }
         for (int h = 0; h < m; ++h) {
             const double th = h == 0 ? 0.0 : h == m - 1 ? 1.0 : sample_theta_[b + static_cast<size_t>(h) - 1];
