@@ -126,12 +126,17 @@ void BM_SimulateFreeSwing10s(benchmark::State& s) {
     s.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// Time-optimal scaling of a 300 mm line at 1000 grid intervals (the cycle of configs/cycle_3kg.yaml).
-void BM_TimeOptimalLine300mm(benchmark::State& s) {
+// Time-optimal scaling at 1000 grid intervals of one 300 mm stroke of configs/cycle_3kg.yaml, without friction and with viscous [1, 0.5] N m s/rad and
+// Coulomb [2, 1] N m friction.
+void time_optimal_line(benchmark::State& s, bool friction) {
     RobotParameters p = *find_preset("irb910sc-0.55");
     p.payload = 3.0;
     p.max_acceleration = deg_to_rad(Vec2(6000, 12000));
     p.max_torque = Vec2(60, 25);
+    if (friction) {
+        p.friction.viscous = Vec2(1.0, 0.5);
+        p.friction.coulomb = Vec2(2.0, 1.0);
+    }
     const RobotModel model(p);
     const Path path = Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15));
     const PathBranch branch(model, path, Elbow::righty, inverse_kinematics(model, path.start(), Elbow::righty).q[0]);
@@ -141,6 +146,9 @@ void BM_TimeOptimalLine300mm(benchmark::State& s) {
         benchmark::DoNotOptimize(profile.duration());
     }
 }
+
+void BM_TimeOptimalLine300mm(benchmark::State& s) { time_optimal_line(s, false); }
+void BM_TimeOptimalLine300mmFriction(benchmark::State& s) { time_optimal_line(s, true); }
 
 BENCHMARK(BM_ForwardKinematics);
 BENCHMARK(BM_InverseKinematicsBothElbows);
@@ -153,6 +161,7 @@ BENCHMARK(BM_OdeRhs_FreeMotion);
 BENCHMARK(BM_OdeRhs_ComputedTorqueOnALine);
 BENCHMARK(BM_SimulateFreeSwing10s)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TimeOptimalLine300mm)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TimeOptimalLine300mmFriction)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -4,6 +4,7 @@
 
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/core/error.hpp"
+#include "scarasim/motion/plan_check.hpp"
 #include "scarasim/motion/planner.hpp"
 #include "scarasim/sim/simulation.hpp"
 #include "scarasim/io/task_file.hpp"
@@ -202,6 +203,122 @@ motion: [{type: joint, to: {q: [30, 0]}, profile: time_optimal}]
                                       "u.yaml", TaskFormat::yaml);
     const RobotModel unlimited_model(unlimited.robot);
     EXPECT_NO_THROW(plan_motion(unlimited_model, resolve_start(unlimited_model, unlimited.start), unlimited.motion));
+}
+
+
+// ---------------------------------------------------------------------------------------------------
+// Blended junctions and end speeds.
+
+const TimeOptimalProfile& profile_of(const Segment& s) { return std::get<TimeOptimalProfile>(s.scaling().profile()); }
+
+// Two collinear lines and the one line they make: blended, the pair is as fast as the whole line (to
+// the discretisation), and the arm does not stop between them.
+TEST(TimeOptimalBlending, CollinearLinesRunAsOne) {
+    const Planned whole = plan(kLine);
+    const Planned pair = plan("  - {type: line, to: [0.40, 0.0], profile: time_optimal, grid: 500}\n"
+                              "  - {type: line, to: [0.40, 0.15], profile: time_optimal, grid: 500}\n");
+    ASSERT_EQ(pair.trajectory.segments().size(), 2u);
+    EXPECT_FALSE(pair.trajectory.segments()[0].blended);
+    EXPECT_TRUE(pair.trajectory.segments()[1].blended);
+    EXPECT_NEAR(pair.trajectory.duration() / whole.trajectory.duration(), 1.0, 2e-4);
+    const TrajectorySample before = pair.trajectory.sample_segment(0, pair.trajectory.segments()[0].duration());
+    const TrajectorySample after = pair.trajectory.sample_segment(1, 0.0);
+    EXPECT_GT(before.xd.norm(), 1.0);  // m/s: flying through
+    EXPECT_LT((before.qd - after.qd).norm(), 1e-9 * before.qd.norm());
+    EXPECT_LT((before.q - after.q).norm(), 1e-12);
+    const PlanReport report = check_plan(pair.trajectory, pair.model);
+    EXPECT_TRUE(report.feasible()) << (report.feasible() ? "" : pair.task.describe(report.violations.front()));
+}
+
+// A line and an arc tangent to it blend; a line and a line at a corner stop at it.
+TEST(TimeOptimalBlending, TangentJunctionsBlendAndCornersStop) {
+    const Planned tangent = plan("  - {type: line, to: [0.40, 0.05], profile: time_optimal}\n"
+                                 "  - {type: arc, center: [0.30, 0.05], to: [0.30, 0.15], profile: time_optimal}\n");
+    ASSERT_EQ(tangent.trajectory.segments().size(), 2u);
+    EXPECT_TRUE(tangent.trajectory.segments()[1].blended);
+    EXPECT_GT(profile_of(tangent.trajectory.segments()[0]).at(1e9).sd, 0.5);
+    EXPECT_NEAR(profile_of(tangent.trajectory.segments()[0]).at(1e9).sd, profile_of(tangent.trajectory.segments()[1]).at(0.0).sd, 1e-12);
+    const PlanReport report = check_plan(tangent.trajectory, tangent.model);
+    EXPECT_TRUE(report.feasible()) << (report.feasible() ? "" : tangent.task.describe(report.violations.front()));
+
+    const Planned corner = plan("  - {type: line, to: [0.40, 0.05], profile: time_optimal}\n"
+                                "  - {type: line, to: [0.25, 0.05], profile: time_optimal}\n");
+    EXPECT_FALSE(corner.trajectory.segments()[1].blended);
+    EXPECT_EQ(profile_of(corner.trajectory.segments()[0]).at(1e9).sd, 0.0);
+    // Not both time-optimal: at rest between them.
+    const Planned mixed = plan("  - {type: line, to: [0.40, 0.0], profile: time_optimal}\n"
+                               "  - {type: line, to: [0.40, 0.15], speed: 0.5, accel: 2}\n");
+    EXPECT_FALSE(mixed.trajectory.segments()[1].blended);
+    // A polyline's stops at its corners are corners too.
+    const Planned legs = plan("  - {type: polyline, points: [[0.40, 0.10], [0.20, 0.30]], profile: time_optimal}\n");
+    ASSERT_EQ(legs.trajectory.segments().size(), 2u);
+    EXPECT_FALSE(legs.trajectory.segments()[1].blended);
+}
+
+// Joint moves in one direction of joint space are one straight joint path, whatever their lengths.
+TEST(TimeOptimalBlending, JointMovesInOneDirectionBlend) {
+    const Planned whole = plan("  - {type: joint, to: {q: [60, 30]}, profile: time_optimal}\n");
+    const Vec2 q0 = whole.trajectory.start_q(), q1 = deg_to_rad(Vec2(60, 30));
+    const Vec2 via = rad_to_deg(Vec2(q0 + 0.3 * (q1 - q0)));
+    const Planned pair = plan("  - {type: joint, to: {q: [" + std::to_string(via[0]) + ", " + std::to_string(via[1]) +
+                              "]}, profile: time_optimal, grid: 300}\n  - {type: joint, to: {q: [60, 30]}, profile: time_optimal, grid: 700}\n");
+    EXPECT_TRUE(pair.trajectory.segments()[1].blended);
+    EXPECT_NEAR(pair.trajectory.duration() / whole.trajectory.duration(), 1.0, 2e-4);
+    const TrajectorySample before = pair.trajectory.sample_segment(0, pair.trajectory.segments()[0].duration());
+    const TrajectorySample after = pair.trajectory.sample_segment(1, 0.0);
+    EXPECT_LT((before.qd - after.qd).norm(), 1e-6 * before.qd.norm());
+    EXPECT_GT(before.qd.norm(), 1.0);
+}
+
+// start_speed and end_speed set a time-optimal move's path speed at its ends, and pin it at a blended
+// junction; what cannot be done is a TaskFailure keyed by the entry.
+TEST(TimeOptimalEndSpeeds, AskedSpeedsAreHonouredOrRefused) {
+    const Planned flying = plan("  - {type: line, to: [0.40, 0.15], profile: time_optimal, start_speed: 0.5, end_speed: 1.0}\n");
+    const TimeOptimalProfile& p = profile_of(flying.trajectory.segments()[0]);
+    EXPECT_NEAR(p.at(0.0).sd, 0.5, 1e-12);
+    EXPECT_NEAR(p.at(p.duration()).sd, 1.0, 1e-12);
+    EXPECT_LT(flying.trajectory.duration(), plan(kLine).trajectory.duration());
+
+    // At a blended junction: pinned there.
+    const Planned pinned = plan("  - {type: line, to: [0.40, 0.0], profile: time_optimal, end_speed: 0.8}\n"
+                                "  - {type: line, to: [0.40, 0.15], profile: time_optimal}\n");
+    EXPECT_TRUE(pinned.trajectory.segments()[1].blended);
+    EXPECT_NEAR(profile_of(pinned.trajectory.segments()[1]).at(0.0).sd, 0.8, 1e-12);
+    const PlanReport report = check_plan(pinned.trajectory, pinned.model);
+    EXPECT_TRUE(report.feasible()) << (report.feasible() ? "" : pinned.task.describe(report.violations.front()));
+    // end_speed 0 at a tangent junction: a stop, not a blend.
+    const Planned stop = plan("  - {type: line, to: [0.40, 0.0], profile: time_optimal, end_speed: 0}\n"
+                              "  - {type: line, to: [0.40, 0.15], profile: time_optimal}\n");
+    EXPECT_FALSE(stop.trajectory.segments()[1].blended);
+
+    auto failure = [&](const std::string& motion) -> std::string {
+        try {
+            plan(motion);
+        } catch (const TaskFailure& e) {
+            return e.what();
+        }
+        return "no failure";
+    };
+    // Too fast to stop in 30 cm; faster than the joints may move; a speed at a corner; two speeds that differ.
+    EXPECT_NE(failure("  - {type: line, to: [0.40, 0.15], profile: time_optimal, start_speed: 10}\n").find("t.yaml:8: motion[0]: time-optimal profile: a start at path speed 10 cannot"),
+              std::string::npos);
+    EXPECT_NE(failure("  - {type: line, to: [0.40, 0.15], profile: time_optimal, end_speed: 20}\n").find("end speed 20 violates"),
+              std::string::npos);
+    EXPECT_NE(failure("  - {type: line, to: [0.40, 0.05], profile: time_optimal, end_speed: 0.5}\n"
+                      "  - {type: line, to: [0.25, 0.05], profile: time_optimal}\n")
+                  .find("motion[0].end_speed: 0.5 m/s where the arm must stop: the path turns a corner there"),
+              std::string::npos);
+    EXPECT_NE(failure("  - {type: line, to: [0.40, 0.0], profile: time_optimal, end_speed: 0.5}\n"
+                      "  - {type: line, to: [0.40, 0.15], profile: time_optimal, start_speed: 0.6}\n")
+                  .find("motion[1].start_speed: 0.6 m/s differs from motion[0].end_speed 0.5 m/s"),
+              std::string::npos);
+    // A speed asked of another profile is an input error.
+    try {
+        task_with("  - {type: line, to: [0.40, 0.15], speed: 1, accel: 2, end_speed: 0.5}\n");
+        ADD_FAILURE();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("motion[0].end_speed: only a time_optimal profile"), std::string::npos) << e.what();
+    }
 }
 
 }  // namespace

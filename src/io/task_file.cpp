@@ -26,7 +26,7 @@ inline constexpr NameTable<bool, 2> kDirectionNames{{{false, "ccw"}, {true, "cw"
 
 // The keys of a motion entry besides its type.
 std::vector<std::string> motion_keys(MotionType type) {
-    const std::vector<std::string> path = {"duration", "profile", "speed", "accel", "jerk", "grid", "elbow"};
+    const std::vector<std::string> path = {"duration", "profile", "speed", "accel", "jerk", "grid", "elbow", "start_speed", "end_speed"};
     auto with = [&](std::initializer_list<const char*> more) {
         std::vector<std::string> keys = path;
         keys.insert(keys.end(), more.begin(), more.end());
@@ -34,7 +34,7 @@ std::vector<std::string> motion_keys(MotionType type) {
     };
     switch (type) {
         case MotionType::dwell: return {"duration"};
-        case MotionType::joint: return {"to", "duration", "profile", "jerk", "grid"};
+        case MotionType::joint: return {"to", "duration", "profile", "jerk", "grid", "start_speed", "end_speed"};
         case MotionType::line: return with({"to"});
         case MotionType::arc: return with({"to", "center", "direction"});
         case MotionType::circle: return with({"center", "radius", "direction"});
@@ -312,6 +312,9 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
             fail(*v, key + ".grid", format_number(g) + " is not a whole number of intervals in [10, 1000000]");
         m.grid = static_cast<int>(g);
     }
+    // Path speeds at the ends of a time_optimal move: m/s along a path, 1/s of a joint move's parameter.
+    if (auto* v = n.find("start_speed")) m.start_speed = non_negative(*v, key + ".start_speed", joint ? "1/s" : "m/s");
+    if (auto* v = n.find("end_speed")) m.end_speed = non_negative(*v, key + ".end_speed", joint ? "1/s" : "m/s");
     return m;
 }
 

@@ -1,5 +1,8 @@
 #include "scarasim/motion/motion_spec.hpp"
 
+#include <cmath>
+#include <utility>
+
 #include "scarasim/core/error.hpp"
 #include "scarasim/motion/motion_geometry.hpp"
 
@@ -71,6 +74,13 @@ void validate_motion(const RobotModel& model, const PoseTarget& start, const std
             throw InputError(key + ".to", "give either q (joint angles) or xy (tip point)");
         if (m.grid < 2) throw InputError(key + ".grid", "a time_optimal grid needs at least 2 intervals");
         check_timing(model, m, key);
+        for (const auto& [speed, name] : {std::pair{m.start_speed, ".start_speed"}, std::pair{m.end_speed, ".end_speed"}}) {
+            if (!speed) continue;
+            if (effective_profile(m) != ProfileKind::time_optimal)
+                throw InputError(key + name, "only a time_optimal profile takes a start or end speed (it sets the others' too)");
+            if (!(*speed >= 0.0) || !std::isfinite(*speed))
+                throw InputError(key + name, format_number(*speed) + " is not a path speed >= 0");
+        }
         if (is_cartesian(m.type)) tip_paths(m, i, tip);  // throws where the geometry contradicts itself
         tip = end_tip(model, m, tip);
     }

@@ -42,8 +42,7 @@ double polynomial_duration(double distance, const ScalarLimits& lim, double peak
 }
 
 // The time scaling of one segment; `m` passed validate_motion, so what each profile needs is there.
-TimeScaling make_scaling(const RobotModel& model, const MotionSpec& m, size_t index, double distance,
-                         const ScalarLimits& lim, const JointPath& path, const std::vector<double>& breakpoints = {}) {
+TimeScaling make_scaling(const MotionSpec& m, double distance, const ScalarLimits& lim) {
     if (distance == 0.0) return HoldProfile(m.duration.value_or(0.0));
     switch (effective_profile(m)) {
         case ProfileKind::cubic:
@@ -59,16 +58,7 @@ TimeScaling make_scaling(const RobotModel& model, const MotionSpec& m, size_t in
             if (m.duration) return TrapezoidProfile::from_duration(distance, *m.duration);
             return TrapezoidProfile::from_limits(distance, lim.v, lim.a);
         case ProfileKind::scurve: return SCurveProfile(distance, lim.v, lim.a, lim.j);
-        case ProfileKind::time_optimal: {
-            TimeOptimalOptions options;
-            options.grid = m.grid;
-            options.breakpoints = breakpoints;
-            try {
-                return TimeOptimalProfile(model, path, distance, options);
-            } catch (const TaskFailure& e) {
-                throw TaskFailure(motion_key(index), e.message());
-            }
-        }
+        case ProfileKind::time_optimal: return HoldProfile(0.0);  // made with its neighbours (time_optimal_scalings)
         case ProfileKind::automatic: break;
     }
     throw std::logic_error("make_scaling: a motion entry that validate_motion did not check");
@@ -109,6 +99,199 @@ std::string unreachable_target(const RobotModel& model, const Vec2& p, const IkS
 
 std::string angles_text(const Vec2& q) {
     return "(" + format_significant(rad_to_deg(q[0])) + ", " + format_significant(rad_to_deg(q[1])) + ") deg";
+}
+
+
+// ---------------------------------------------------------------------------------------------------
+// Time-optimal segments, made once every segment's geometry is known: consecutive ones that meet
+// tangentially in joint space are one path.
+
+// What a time-optimal profile needs of one segment: its joint path q(s) [s in m, or 0..1 for a joint
+// move] and where q'' may jump on it. The path refers into `seg`, which must stay where it is.
+struct Geometry {
+    JointPath path;
+    double length = 0.0;
+    std::vector<double> breakpoints;
+};
+
+Geometry geometry_of(const RobotModel& model, const Segment& seg) {
+    Geometry g;
+    if (const auto* cart = std::get_if<CartesianMotion>(&seg.motion)) {
+        g.path = cartesian_joint_path(model, cart->path, cart->branch);
+        g.length = cart->path.length();
+        double at = 0.0;
+        for (const PathPiece& piece : cart->path.pieces()) g.breakpoints.push_back(at += piece_length(piece));
+        g.breakpoints.pop_back();
+        return g;
+    }
+    const auto& joint = std::get<JointMotion>(seg.motion);
+    const Vec2 q0 = joint.q0, dq = joint.q1 - joint.q0;
+    g.path = [q0, dq](double s) { return JointPathPoint{q0 + dq * s, dq, Vec2::Zero()}; };
+    g.length = 1.0;
+    return g;
+}
+
+bool is_time_optimal(const MotionSpec& m, const Segment& seg) {
+    return m.type != MotionType::dwell && effective_profile(m) == ProfileKind::time_optimal && seg.scaling().distance() == 0.0 &&
+           [&] {
+               if (const auto* j = std::get_if<JointMotion>(&seg.motion)) return !(j->q1 - j->q0).isZero(0.0);
+               return std::get<CartesianMotion>(seg.motion).path.length() > 0.0;
+           }();
+}
+
+// The junction between two segments' joint paths: tangent-continuous when q' at the end of the first
+// and at the start of the second point the same way (within 1e-6 rad); `ratio` is |q'_b| / |q'_a|.
+struct Junction {
+    bool tangent = false;
+    double ratio = 1.0;
+    double angle = 0.0;  // [rad] between the two directions
+};
+
+Junction junction_between(const Geometry& a, const Geometry& b) {
+    const Vec2 da = a.path(a.length).dq, db = b.path(0.0).dq;
+    Junction j;
+    const double na = da.norm(), nb = db.norm();
+    if (!(na > 0.0 && nb > 0.0)) return j;
+    j.angle = std::atan2(std::abs(da[0] * db[1] - da[1] * db[0]), da.dot(db));
+    j.ratio = nb / na;
+    j.tangent = j.angle <= 1e-6;
+    return j;
+}
+
+std::string speed_unit(const Segment& seg) { return std::holds_alternative<JointMotion>(seg.motion) ? "1/s" : "m/s"; }
+
+// Why the arm stops at the end of segment i (the start of i + 1), for messages.
+std::string why_it_stops(const std::vector<MotionSpec>& motion, const std::vector<Segment>& segments, size_t i,
+                         const std::vector<Geometry>& geometry, const std::vector<bool>& optimal) {
+    if (i + 1 >= segments.size()) return "the motion ends there";
+    const Segment& next = segments[i + 1];
+    const MotionSpec& m = motion[static_cast<size_t>(next.index)];
+    if (m.type == MotionType::dwell) return motion_key(static_cast<size_t>(next.index)) + " is a dwell";
+    if (!optimal[i] || !optimal[i + 1])
+        return "the " + std::string(optimal[i] ? "next" : "previous") + " move runs with a " +
+               to_string(effective_profile(motion[static_cast<size_t>(segments[optimal[i] ? i + 1 : i].index)])) +
+               " profile from rest to rest";
+    const Junction j = junction_between(geometry[i], geometry[i + 1]);
+    return "the path turns a corner there (the joints' direction of motion changes by " + format_significant(rad_to_deg(j.angle), 4) +
+           " deg)";
+}
+
+void time_optimal_scalings(const RobotModel& model, const std::vector<MotionSpec>& motion, std::vector<Segment>& segments) {
+    const size_t n = segments.size();
+    std::vector<bool> optimal(n, false);
+    std::vector<Geometry> geometry(n);
+    for (size_t i = 0; i < n; ++i) {
+        optimal[i] = is_time_optimal(motion[static_cast<size_t>(segments[i].index)], segments[i]);
+        if (optimal[i]) geometry[i] = geometry_of(model, segments[i]);
+    }
+    // The speeds asked: an entry's start_speed at its first segment, its end_speed at its last.
+    std::vector<std::optional<double>> start(n), end(n);
+    for (size_t i = 0; i < n; ++i) {
+        const MotionSpec& m = motion[static_cast<size_t>(segments[i].index)];
+        if (i == 0 || segments[i - 1].index != segments[i].index) start[i] = m.start_speed;
+        if (i + 1 == n || segments[i + 1].index != segments[i].index) end[i] = m.end_speed;
+    }
+    // Junction i (between segments i and i + 1) is blended when both are time-optimal, meet
+    // tangentially and no one asks to stop there.
+    std::vector<bool> blend(n, false);
+    std::vector<double> ratio(n, 1.0);
+    for (size_t i = 0; i + 1 < n; ++i) {
+        if (!optimal[i] || !optimal[i + 1]) continue;
+        const Junction j = junction_between(geometry[i], geometry[i + 1]);
+        ratio[i] = j.ratio;
+        blend[i] = j.tangent && !(end[i] && *end[i] == 0.0) && !(start[i + 1] && *start[i + 1] == 0.0);
+    }
+    // A speed above 0 where the arm must stop cannot be done.
+    for (size_t i = 0; i < n; ++i) {
+        const std::string key = motion_key(static_cast<size_t>(segments[i].index));
+        if (start[i] && *start[i] > 0.0 && i > 0 && !blend[i - 1] && optimal[i])
+            throw TaskFailure(key + ".start_speed", format_number(*start[i]) + " " + speed_unit(segments[i]) +
+                                                        " where the arm is at rest: " + why_it_stops(motion, segments, i - 1, geometry, optimal));
+        if (end[i] && *end[i] > 0.0 && i + 1 < n && !blend[i] && optimal[i])
+            throw TaskFailure(key + ".end_speed", format_number(*end[i]) + " " + speed_unit(segments[i]) +
+                                                      " where the arm must stop: " + why_it_stops(motion, segments, i, geometry, optimal));
+    }
+    // Each run of blended segments is one path: s = offset_k + c_k s_k, with c_k making q' continuous.
+    for (size_t first = 0; first < n;) {
+        if (!optimal[first]) {
+            ++first;
+            continue;
+        }
+        size_t last = first;
+        while (last + 1 < n && blend[last]) ++last;
+        std::vector<double> offset, scale;
+        double total = 0.0, c = 1.0;
+        for (size_t k = first; k <= last; ++k) {
+            if (k > first) c *= ratio[k - 1];
+            offset.push_back(total);
+            scale.push_back(c);
+            total += c * geometry[k].length;
+        }
+        auto leg_at = [&](double s) {  // the segment at combined position s (the later one at a junction)
+            size_t k = static_cast<size_t>(std::upper_bound(offset.begin(), offset.end(), s) - offset.begin());
+            return k == 0 ? size_t{0} : k - 1;
+        };
+        TimeOptimalOptions options;
+        for (size_t k = first; k <= last; ++k) {
+            const size_t l = k - first;
+            const int grid = motion[static_cast<size_t>(segments[k].index)].grid;
+            const double span = scale[l] * geometry[k].length;
+            for (int i = l == 0 ? 0 : 1; i <= grid; ++i)
+                options.grid_points.push_back(offset[l] + span * static_cast<double>(i) / grid);
+            if (k > first) options.breakpoints.push_back(offset[l]);
+            for (double b : geometry[k].breakpoints) options.breakpoints.push_back(offset[l] + scale[l] * b);
+        }
+        options.grid_points.back() = total;
+        if (start[first]) options.v0 = *start[first] * scale.front();
+        if (end[last]) options.v1 = *end[last] * scale.back();
+        for (size_t k = first; k < last; ++k) {
+            const size_t l = k - first;
+            const std::optional<double> a = end[k] ? std::optional<double>(*end[k] * scale[l]) : std::nullopt;
+            const std::optional<double> b = start[k + 1] ? std::optional<double>(*start[k + 1] * scale[l + 1]) : std::nullopt;
+            if (a && b && std::abs(*a - *b) > 1e-9 * std::max(*a, *b))
+                throw TaskFailure(motion_key(static_cast<size_t>(segments[k + 1].index)) + ".start_speed",
+                                  format_number(*start[k + 1]) + " " + speed_unit(segments[k + 1]) + " differs from " +
+                                      motion_key(static_cast<size_t>(segments[k].index)) + ".end_speed " + format_number(*end[k]) +
+                                      " " + speed_unit(segments[k]) + " at the junction where the two blend (" +
+                                      format_significant(*a / scale[l + 1]) + " " + speed_unit(segments[k + 1]) + " would match it)");
+            if (a || b) options.speeds.emplace_back(offset[l + 1], a ? *a : *b);
+        }
+        const bool single = first == last;
+        options.describe_position = [&](double s) {
+            if (single) return "s = " + format_significant(s);
+            const size_t l = leg_at(s);
+            return "s = " + format_significant((s - offset[l]) / scale[l]) + " of " +
+                   motion_key(static_cast<size_t>(segments[first + l].index));
+        };
+        JointPath combined = geometry[first].path;
+        if (!single)
+            combined = [&](double s) {
+                const size_t l = leg_at(s);
+                JointPathPoint p = geometry[first + l].path((s - offset[l]) / scale[l]);
+                p.dq /= scale[l];
+                p.ddq /= scale[l] * scale[l];
+                return p;
+            };
+        std::optional<TimeOptimalProfile> profile;
+        try {
+            profile.emplace(model, combined, total, options);
+        } catch (const TimeOptimalFailure& e) {
+            const size_t l = std::isfinite(e.s()) ? std::min(leg_at(e.s()), last - first) : 0;
+            std::string message = e.message();
+            if (!single)
+                message += " (on the path blended from " + motion_key(static_cast<size_t>(segments[first].index)) + " to " +
+                           motion_key(static_cast<size_t>(segments[last].index)) + ")";
+            throw TaskFailure(motion_key(static_cast<size_t>(segments[first + l].index)), message);
+        }
+        for (size_t k = first; k <= last; ++k) {
+            const size_t l = k - first;
+            TimeScaling scaling = single ? TimeScaling(std::move(*profile))
+                                         : TimeScaling(profile->part(offset[l], offset[l] + scale[l] * geometry[k].length, 1.0 / scale[l]));
+            std::visit([&](auto& m) { m.scaling = std::move(scaling); }, segments[k].motion);
+            segments[k].blended = k > first;
+        }
+        first = last + 1;
+    }
 }
 
 }  // namespace
@@ -153,9 +336,7 @@ Trajectory plan_motion(const RobotModel& model, const Vec2& start_q, const std::
                 throw TaskFailure(key + (m.to.q ? ".to.q" : ".to"), "joint angles " + angles_text(target) + " are outside the joint limits");
             const Vec2 dq = target - q;
             const double distance = dq.isZero(0.0) ? 0.0 : 1.0;
-            const Vec2 q0 = q;
-            const JointPath along = [q0, dq](double s) { return JointPathPoint{q0 + dq * s, dq, Vec2::Zero()}; };
-            seg.motion = JointMotion{q, target, make_scaling(model, m, i, distance, joint_scalar_limits(model, m, dq), along)};
+            seg.motion = JointMotion{q, target, make_scaling(m, distance, joint_scalar_limits(model, m, dq))};
             segments.push_back(seg);
             q = target;
             continue;
@@ -168,16 +349,13 @@ Trajectory plan_motion(const RobotModel& model, const Vec2& start_q, const std::
             Segment leg = seg;
             const double length = path.length();
             PathBranch branch(model, path, elbow, q[0]);
-            const JointPath along = cartesian_joint_path(model, path, branch);
-            std::vector<double> joints;  // where one path piece meets the next
-            double at = 0.0;
-            for (const PathPiece& piece : path.pieces()) joints.push_back(at += piece_length(piece));
-            TimeScaling scaling = make_scaling(model, m, i, length, path_scalar_limits(m), along, joints);
+            TimeScaling scaling = make_scaling(m, length, path_scalar_limits(m));
             q = cartesian_joint_point(model, path, branch, length).joint.q;
             leg.motion = CartesianMotion{std::move(path), std::move(scaling), std::move(branch)};
             segments.push_back(leg);
         }
     }
+    time_optimal_scalings(model, motion, segments);
     for (const Segment& s : segments) {
         const double d = s.duration();
         const bool moves = s.scaling().distance() > 0.0;

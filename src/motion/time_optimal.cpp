@@ -555,7 +555,11 @@ private:
         build_rows(lim, right[i], left[i + 1], s[i + 1] - s[i], factors_[i], rest_[i], rest_[i + 1], quick_[i], ir);
     }
 
-    const RobotModel& model_;
+    std::string where(double at) const {
+        return describe_ ? describe_(at) : "s = " + format_significant(at);
+    }
+
+    std::function<std::string(double)> describe_;
     std::vector<double> pinned_;  // x prescribed at each grid point (NaN: free)
     std::vector<bool> rest_;      // x prescribed 0
     std::vector<Factors> factors_;
@@ -569,7 +573,7 @@ private:
 };
 
 Solver::Solver(const RobotModel& model, const JointPath& path, double length, const TimeOptimalOptions& options)
-    : lim(limits_of(model)), model_(model) {
+    : lim(limits_of(model)), describe_(options.describe_position) {
     // The grid: uniform or given, with points moved onto the breakpoints and the prescribed speeds.
     if (!options.grid_points.empty()) {
         s = options.grid_points;
@@ -682,35 +686,41 @@ void Solver::backward() {
         return cap;
     }());
     if (x_end > end_limit * (1.0 + 1e-9))
-        throw TaskFailure("time-optimal profile: the end speed " + format_significant(std::sqrt(x_end)) +
-                          " violates the limits at the end of the path (at most " + format_significant(std::sqrt(end_limit)) + " there)");
+        throw TimeOptimalFailure("time-optimal profile: the end speed " + format_significant(std::sqrt(x_end)) +
+                                     " violates the limits at the end of the path (at most " +
+                                     format_significant(std::sqrt(end_limit)) + " there)",
+                                 s.back());
     IntervalRows ir;
     double guess = x_end;
     for (size_t i = n - 1; i-- > 0;) {
         rows_of(i, ir);
         k[i] = controllable(ir, k[i + 1], std::max(guess, k[i + 1].hi));
         if (k[i].empty())
-            throw TaskFailure("time-optimal profile: no motion satisfies the limits at s = " + format_significant(s[i]) +
-                              (std::isnan(pinned_[i + 1]) || i + 2 == n
-                                   ? std::string(" (are the torque limits too low to hold the arm?)")
-                                   : " (the path speed " + format_significant(std::sqrt(pinned_[i + 1])) + " asked at s = " +
-                                         format_significant(s[i + 1]) + " cannot be reached or left within the limits)"));
+            throw TimeOptimalFailure("time-optimal profile: no motion satisfies the limits at " + where(s[i]) +
+                                         (std::isnan(pinned_[i + 1]) || i + 2 == n
+                                              ? std::string(" (are the torque limits too low to hold the arm?)")
+                                              : " (the path speed " + format_significant(std::sqrt(pinned_[i + 1])) +
+                                                    " asked at " + where(s[i + 1]) + " cannot be reached or left within the limits)"),
+                                     s[i]);
         if (!std::isnan(pinned_[i]) && i > 0) {
             const double v = pinned_[i];
             if (v > k[i].hi * (1.0 + 1e-9) || v < k[i].lo * (1.0 - 1e-9))
-                throw TaskFailure("time-optimal profile: the path speed " + format_significant(std::sqrt(v)) + " asked at s = " +
-                                  format_significant(s[i]) + " cannot be brought to the end within the limits (possible there: " +
-                                  format_significant(std::sqrt(std::max(k[i].lo, 0.0))) + " to " +
-                                  format_significant(std::sqrt(k[i].hi)) + ")");
+                throw TimeOptimalFailure("time-optimal profile: the path speed " + format_significant(std::sqrt(v)) + " asked at " +
+                                             where(s[i]) + " cannot be brought to the end within the limits (possible there: " +
+                                             format_significant(std::sqrt(std::max(k[i].lo, 0.0))) + " to " +
+                                             format_significant(std::sqrt(k[i].hi)) + ")",
+                                         s[i]);
             k[i] = {v, v};
         }
         guess = k[i].hi;
     }
     const double x_start = pinned_.front();
     if (x_start > k[0].hi * (1.0 + 1e-9) || x_start < k[0].lo * (1.0 - 1e-9))
-        throw TaskFailure("time-optimal profile: a start at path speed " + format_significant(std::sqrt(x_start)) +
-                          " cannot be brought to the end within the limits (possible: " +
-                          format_significant(std::sqrt(std::max(k[0].lo, 0.0))) + " to " + format_significant(std::sqrt(k[0].hi)) + ")");
+        throw TimeOptimalFailure("time-optimal profile: a start at path speed " + format_significant(std::sqrt(x_start)) +
+                                     " cannot be brought to the end within the limits (possible: " +
+                                     format_significant(std::sqrt(std::max(k[0].lo, 0.0))) + " to " +
+                                     format_significant(std::sqrt(k[0].hi)) + ")",
+                                 0.0);
 }
 
 void Solver::forward() {
@@ -740,9 +750,10 @@ void Solver::forward() {
         // The path speed is 0 at both ends of an interval only where the limits allow no motion at all
         // (e.g. a velocity limit so small that its square underflows): the arm would never get there.
         if (!(v_sum > 0.0) || !std::isfinite(2.0 * delta / v_sum))
-            throw TaskFailure("time-optimal profile: the limits allow no motion along the path at s = " +
-                              format_significant(s[i]) + " (the largest path speed there is 0); check robot.max_velocity, "
-                              "max_acceleration and max_torque");
+            throw TimeOptimalFailure("time-optimal profile: the limits allow no motion along the path at " + where(s[i]) +
+                                         " (the largest path speed there is 0); check robot.max_velocity, "
+                                         "max_acceleration and max_torque",
+                                     s[i]);
         t[i + 1] = t[i] + 2.0 * delta / v_sum;
     }
     u[n - 1] = u[n - 2];

@@ -60,6 +60,11 @@ struct MotionSpec {
     std::optional<double> jerk;      ///< path jerk limit [m/s^3] (joint moves: [rad/s^3] per joint)
     ProfileKind profile = ProfileKind::automatic;
     int grid = 1000;  ///< time_optimal: intervals of the path grid
+    /// time_optimal: the path speed asked at the start and at the end [m/s; joint moves: 1/s of the path
+    /// parameter, which runs from 0 to 1 over the move, so that the joints move at (q1 - q0) speed].
+    /// Unset: 0 where the move stops, and optimised where it blends into its neighbour (a tangent
+    /// junction with another time_optimal move).
+    std::optional<double> start_speed, end_speed;
 };
 
 /// The shortest and the longest a move may take [s]: shorter is no robot's motion (and its profile's

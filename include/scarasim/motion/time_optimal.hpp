@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "scarasim/core/enum_names.hpp"
+#include "scarasim/core/error.hpp"
 #include "scarasim/model/robot_model.hpp"
 #include "scarasim/motion/scalar_state.hpp"
 
@@ -49,6 +50,20 @@ struct TimeOptimalOptions {
     /// Path speeds prescribed at inner points of the path: {s [path unit], speed [path unit / s]}; the
     /// grid point nearest to each s is moved onto it.
     std::vector<std::pair<double, double>> speeds;
+    /// How messages name a path position (default "s = 0.123"): a path blended from several segments
+    /// names the segment.
+    std::function<std::string(double s)> describe_position;
+};
+
+/// What a time-optimal profile cannot do (exit 1), and where along the path [path unit] (NaN: not at
+/// one place).
+class TimeOptimalFailure : public TaskFailure {
+public:
+    TimeOptimalFailure(std::string message, double s) : TaskFailure(std::move(message)), s_(s) {}
+    double s() const { return s_; }
+
+private:
+    double s_;
 };
 
 /// The limits a time-optimal profile is held to.
@@ -77,8 +92,9 @@ struct PhasePoint {
 
 class TimeOptimalProfile {
 public:
-    /// Throws TaskFailure when no motion along the path satisfies the limits (e.g. the torque
-    /// limits cannot hold the arm against gravity), and std::invalid_argument for a robot without limits.
+    /// Throws TimeOptimalFailure when no motion along the path satisfies the limits (e.g. the torque
+    /// limits cannot hold the arm against gravity, or the asked speeds cannot be reached or left), and
+    /// std::invalid_argument for a robot without limits.
     TimeOptimalProfile(const RobotModel& model, const JointPath& path, double length,
                        const TimeOptimalOptions& options = {});
 

@@ -67,6 +67,10 @@ struct Segment {
     MotionType type = MotionType::dwell;  ///< that entry's type
     double start_time = 0;                 ///< [s]
     std::variant<JointMotion, CartesianMotion> motion;
+    /// It starts without stopping where the previous segment ends: both are time_optimal and meet
+    /// tangentially in joint space (q' continuous up to scale), so they were optimised as one path.
+    /// False where the arm is at rest between them (a corner, another profile, a dwell, the start).
+    bool blended = false;
 
     double duration() const;  ///< [s]
     double end_time() const { return start_time + duration(); }
