@@ -25,6 +25,7 @@
 #include "scarasim/motion/plan_check.hpp"
 #include "scarasim/motion/planner.hpp"
 #include "scarasim/motion/time_optimal.hpp"
+#include "test_support.hpp"
 
 namespace scarasim {
 namespace {
@@ -249,6 +250,9 @@ const Case kCases[] = {
     {"joint_065_3kg_coulomb_acceleration_limited",
      "{preset: irb910sc-0.65, payload: 3, max_acceleration: [1500, 3000], max_torque: [100, 40], friction: {coulomb: [2, 1]}}",
      "{q: [-60, 100]}", "type: joint, to: {q: [80, 20]}"},
+    {"rectangle_fillets_055_3kg_viscous_coulomb",
+     "{preset: irb910sc-0.55, payload: 3, " LIMITS ", friction: {viscous: [1, 0.5], coulomb: [2, 1]}}",
+     "{xy: [0.40, -0.15], elbow: righty}", "type: rectangle, size: [0.1, 0.2], corner_radius: 0.02"},
     {"line_055_5kg_vertical_viscous_no_speed_limit",
      "{preset: irb910sc-0.55, payload: 5, gravity: [0, -9.81], max_torque: [80, 30], friction: {viscous: [2, 1]}}",
      "{xy: [0.30, -0.30], elbow: lefty}", "type: line, to: [0.35, 0.25]"},
@@ -350,6 +354,97 @@ TEST(TimeOptimalReference, OneJointWithFrictionMatchesTheClosedForm) {
     EXPECT_NEAR(reference / total, 1.0, 1e-6);
     EXPECT_LT(production / total - 1.0, 1e-3);
     EXPECT_GT(production / total - 1.0, 0.0);
+}
+
+
+// Seeded random tasks (arm, payload, gravity, friction mix and smoothing, limits, lines, arcs and joint
+// moves): within 0.1 % of the reference, never faster than it, and feasible over continuous time. A
+// failure prints the task.
+TEST(TimeOptimalRandom, WithinATenthOfAPercentOfTheReference) {
+    test::Sampler rng(20240613);
+    const char* presets[] = {"irb910sc-0.45", "irb910sc-0.55", "irb910sc-0.65"};
+    for (int trial = 0; trial < 16; ++trial) {
+        const char* preset = presets[trial % 3];
+        const double reach = find_preset(preset)->links[0].length + 0.25;
+        const bool vertical = rng.uniform(0.0, 1.0) < 0.4;
+        const double payload = std::round(rng.uniform(0.0, 6.0) * 10.0) / 10.0;
+        const int mix = static_cast<int>(rng.uniform(0.0, 4.0));  // none, viscous, Coulomb, both
+        char robot[512];
+        std::snprintf(robot, sizeof robot,
+                      "{preset: %s, payload: %g, gravity: [0, %g], max_torque: [%.0f, %.0f], %s"
+                      "friction: {viscous: [%.2f, %.2f], coulomb: [%.2f, %.2f], smoothing: %.4f}}",
+                      preset, payload, vertical ? -9.81 : 0.0, rng.uniform(90.0, 150.0), rng.uniform(30.0, 50.0),
+                      rng.uniform(0.0, 1.0) < 0.6 ? "max_acceleration: [6000, 12000], " : "",
+                      (mix & 1) ? rng.uniform(0.2, 2.0) : 0.0, (mix & 1) ? rng.uniform(0.1, 1.0) : 0.0,
+                      (mix & 2) ? rng.uniform(0.5, 3.0) : 0.0, (mix & 2) ? rng.uniform(0.2, 1.5) : 0.0,
+                      std::pow(10.0, rng.uniform(-1.5, 0.5)));
+        auto point = [&] {
+            const double r = rng.uniform(0.45, 0.85) * reach, a = rng.uniform(-1.0, 1.0);
+            return Vec2(r * std::cos(a), r * std::sin(a));
+        };
+        const Vec2 a = point(), b = point();
+        char start[128], motion[256];
+        std::snprintf(start, sizeof start, "{xy: [%.4f, %.4f], elbow: righty}", a[0], a[1]);
+        const int kind = trial % 4;
+        if (kind == 3) {
+            std::snprintf(motion, sizeof motion, "type: joint, to: {xy: [%.4f, %.4f], elbow: righty}", b[0], b[1]);
+        } else if (kind == 2) {
+            Vec2 c = 0.5 * (a + b) * 0.9;  // an arc around a centre near the middle, as printed
+            c = (c * 1e6).array().round() / 1e6;
+            const double r = (a - c).norm(), ang = std::atan2(b[1] - c[1], b[0] - c[0]);
+            const Vec2 to = c + r * Vec2(std::cos(ang), std::sin(ang));
+            std::snprintf(motion, sizeof motion, "type: arc, center: [%.6f, %.6f], to: [%.9f, %.9f]", c[0], c[1], to[0], to[1]);
+            std::snprintf(start, sizeof start, "{xy: [%.9f, %.9f], elbow: righty}", a[0], a[1]);
+        } else {
+            std::snprintf(motion, sizeof motion, "type: line, to: [%.4f, %.4f]", b[0], b[1]);
+        }
+        const Case c{"random", robot, start, motion};
+        const std::string text = std::string("robot: ") + robot + "\nstart: " + start + "\nmotion: [{" + motion + ", profile: time_optimal}]";
+        SCOPED_TRACE(text);
+        Planned p = [&] {
+            try {
+                return plan_case(c, 1000);
+            } catch (const std::exception& e) {
+                ADD_FAILURE() << e.what();
+                throw;
+            }
+        }();
+        const PlanReport report = check_plan(p.trajectory, p.model);
+        if (!report.feasible() && report.violations.front().kind != ViolationKind::torque &&
+            report.violations.front().kind != ViolationKind::velocity && report.violations.front().kind != ViolationKind::acceleration)
+            continue;  // the path itself leaves the joint limits or passes a singularity: not the profile's business
+        EXPECT_TRUE(report.feasible()) << p.task.describe(report.violations.front());
+        const double production = p.trajectory.duration(), reference = reference_duration(p, 50000);
+        std::printf("trial %2d %-6s %s: production %.7f s reference %.7f s gap %+.4f %%\n", trial, motion, preset, production,
+                    reference, 100.0 * (production / reference - 1.0));
+        EXPECT_LT(production / reference - 1.0, 1e-3);
+        EXPECT_GT(production / reference - 1.0, -2e-5);
+    }
+}
+
+
+// A line and an arc tangent to it, blended: as fast as the optimum along the one path they make.
+TEST(TimeOptimalBlendingAgainstReference, ALineIntoATangentArcIsOnePath) {
+    const Case c{"blend", "{preset: irb910sc-0.55, payload: 3, " LIMITS ", friction: {viscous: [1, 0.5], coulomb: [2, 1]}}",
+                 "{xy: [0.40, -0.15], elbow: righty}", "type: line, to: [0.40, 0.05]"};
+    const std::string text = std::string("robot: ") + c.robot + "\nstart: " + c.start +
+                             "\nmotion:\n  - {type: line, to: [0.40, 0.05], profile: time_optimal}\n"
+                             "  - {type: arc, center: [0.30, 0.05], to: [0.30, 0.15], profile: time_optimal}\n";
+    const Task task = parse_task(text, "blend.yaml", TaskFormat::yaml);
+    const RobotModel model(task.robot);
+    const Trajectory t = plan_motion(model, resolve_start(model, task.start), task.motion);
+    ASSERT_TRUE(t.segments()[1].blended);
+    const Path whole({LinePiece{Vec2(0.40, -0.15), Vec2(0.40, 0.05)}, ArcPiece{Vec2(0.30, 0.05), 0.10, 0.0, kPi / 2.0}});
+    const PathBranch branch(model, whole, Elbow::righty, t.start_q()[0]);
+    const double reference =
+        PhasePlaneReference(model, cartesian_joint_path(model, whole, branch), whole.length(), {0.2, whole.length()}).duration();
+    const double gap = t.duration() / reference - 1.0;
+    std::printf("line + tangent arc: blended %.7f s, reference along the joined path %.7f s, gap %+.4f %%\n", t.duration(), reference,
+                100.0 * gap);
+    EXPECT_LT(gap, 1e-3);
+    EXPECT_GT(gap, -2e-5);
+    const PlanReport report = check_plan(t, model);
+    EXPECT_TRUE(report.feasible()) << (report.feasible() ? "" : task.describe(report.violations.front()));
 }
 
 }  // namespace

@@ -68,17 +68,15 @@ PointData point_data(const RobotModel& model, const JointPathPoint& p) {
     return d;
 }
 
-// How much each limit is tightened on one interval (1: not at all).
+// How much each limit is tightened on one interval (1: not at all), by index: torque of joint j on the
+// upper (side 0) or lower side 2 j + side, acceleration 4 + 2 j + side, velocity 8 + j.
 struct Factors {
-    double torque[2][2] = {{1.0, 1.0}, {1.0, 1.0}};  // [joint][0: upper side, 1: lower side]
-    double accel[2][2] = {{1.0, 1.0}, {1.0, 1.0}};
-    double velocity[2] = {1.0, 1.0};
-    double smallest() const {
-        double m = std::min(velocity[0], velocity[1]);
-        for (int j = 0; j < 2; ++j)
-            for (int k = 0; k < 2; ++k) m = std::min({m, torque[j][k], accel[j][k]});
-        return m;
-    }
+    static constexpr int kCount = 10;
+    static int torque(int j, int side) { return 2 * j + side; }
+    static int accel(int j, int side) { return 4 + 2 * j + side; }
+    static int velocity(int j) { return 8 + j; }
+    double f[kCount] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+    double smallest() const { return *std::min_element(f, f + kCount); }
 };
 
 // ---------------------------------------------------------------------------------------------------
@@ -164,7 +162,7 @@ void build_rows(const Limits& lim, const PointData& s, const PointData& e, doubl
         for (int j = 0; j < 2; ++j)
             for (int side = 0; side < 2; ++side) {
                 const double sigma = side == 0 ? 1.0 : -1.0;
-                const double t = lim.tmax[j] * f.torque[j][side], tol = kRowTolerance * lim.tmax[j];
+                const double t = lim.tmax[j] * f.f[Factors::torque(j, side)], tol = kRowTolerance * lim.tmax[j];
                 const FrictionRef full{lim.friction(j) ? j : -1, sigma * lim.fv[j], sigma * lim.fc[j]};
                 Row start{sigma * s.a[j] * h, sigma * s.b[j], 0.0, sigma * s.c[j] - t, tol, full, {}};
                 Row end{sigma * e.a[j] * h, 0.0, sigma * e.b[j], sigma * e.c[j] - t, tol, {}, full};
@@ -183,14 +181,14 @@ void build_rows(const Limits& lim, const PointData& s, const PointData& e, doubl
         for (int j = 0; j < 2; ++j)
             for (int side = 0; side < 2; ++side) {
                 const double sigma = side == 0 ? 1.0 : -1.0;
-                const double am = lim.amax[j] * f.accel[j][side], tol = kRowTolerance * lim.amax[j];
+                const double am = lim.amax[j] * f.f[Factors::accel(j, side)], tol = kRowTolerance * lim.amax[j];
                 ir.row[ir.n++] = Row{sigma * s.dq[j] * h, sigma * s.ddq[j], 0.0, -am, tol, {}, {}};
                 ir.row[ir.n++] = Row{sigma * e.dq[j] * h, 0.0, sigma * e.ddq[j], -am, tol, {}, {}};
             }
     ir.x_cap = ir.y_cap = kInf;
     if (lim.velocity)
         for (int j = 0; j < 2; ++j) {
-            const double v = lim.vmax[j] * f.velocity[j];
+            const double v = lim.vmax[j] * f.f[Factors::velocity(j)];
             if (s.dq[j] != 0.0) ir.x_cap = std::min(ir.x_cap, sq(v / s.dq[j]));
             if (e.dq[j] != 0.0) ir.y_cap = std::min(ir.y_cap, sq(v / e.dq[j]));
         }
@@ -784,10 +782,11 @@ bool Solver::resolve_coulomb() {
 bool Solver::tighten() {
     const size_t n = s.size();
     bool any = false;
-    constexpr int kLimits = 10;  // torque j upper/lower, acceleration j upper/lower, velocity j
+    constexpr int kLimits = Factors::kCount;
     constexpr int kMaxSamples = 16;
     double theta[kMaxSamples];
     double value[kLimits][kMaxSamples];
+    const std::vector<Factors> current = factors_;  // the factors this solution was made with
     for (size_t i = 0; i + 1 < n; ++i) {
         const size_t b = sample_begin_[i], e = sample_begin_[i + 1];
         const int m = static_cast<int>(e - b) + 2;
@@ -814,26 +813,33 @@ bool Solver::tighten() {
                 const double rest = p.a[j] * ui + p.b[j] * xs + p.c[j] + lim.fv[j] * qd;  // all but Coulomb
                 const double upper = cross[j][0] ? std::max(coulomb0[j], coulomb1[j]) : coulomb;
                 const double lower = cross[j][1] ? std::min(coulomb0[j], coulomb1[j]) : coulomb;
-                value[2 * j][h] = rest + upper;
-                value[2 * j + 1][h] = -(rest + lower);
+                value[Factors::torque(j, 0)][h] = rest + upper;
+                value[Factors::torque(j, 1)][h] = -(rest + lower);
                 const double qdd = p.dq[j] * ui + p.ddq[j] * xs;
-                value[4 + 2 * j][h] = qdd;
-                value[4 + 2 * j + 1][h] = -qdd;
-                value[8 + j][h] = std::abs(qd);
+                value[Factors::accel(j, 0)][h] = qdd;
+                value[Factors::accel(j, 1)][h] = -qdd;
+                value[Factors::velocity(j)][h] = std::abs(qd);
             }
         }
-        Factors& f = factors_[i];
-        auto check = [&](int l, double limit, double& factor) {
+        // A limit exceeded here is lowered here by 1.5 times the excess, and on the neighbouring intervals
+        // by the excess (they are next to bind, and the profile would zig-zag between them).
+        auto check = [&](int l, double limit) {
             const double ratio = estimated_maximum(theta, value[l], m) / limit;
             if (!(ratio > 1.0 + kBetweenTolerance)) return;
-            factor *= std::max(0.5, 1.0 - 1.5 * (ratio - 1.0) - 1e-9);
+            auto lower = [&](size_t at, double by) {
+                factors_[at].f[l] = std::min(factors_[at].f[l], current[at].f[l] * std::max(0.5, 1.0 - by * (ratio - 1.0) - 1e-9));
+            };
+            lower(i, 1.5);
+            if (i > 0) lower(i - 1, 1.0);
+            if (i + 2 < n) lower(i + 1, 1.0);
             any = true;
         };
-        for (int j = 0; j < 2; ++j) {
-            if (lim.torque) check(2 * j, lim.tmax[j], f.torque[j][0]), check(2 * j + 1, lim.tmax[j], f.torque[j][1]);
-            if (lim.acceleration) check(4 + 2 * j, lim.amax[j], f.accel[j][0]), check(4 + 2 * j + 1, lim.amax[j], f.accel[j][1]);
-            if (lim.velocity) check(8 + j, lim.vmax[j], f.velocity[j]);
-        }
+        for (int j = 0; j < 2; ++j)
+            for (int side = 0; side < 2; ++side) {
+                if (lim.torque) check(Factors::torque(j, side), lim.tmax[j]);
+                if (lim.acceleration) check(Factors::accel(j, side), lim.amax[j]);
+                if (lim.velocity && side == 0) check(Factors::velocity(j), lim.vmax[j]);
+            }
     }
     return any;
 }
@@ -914,7 +920,9 @@ ScalarState TimeOptimalProfile::at(double t) const {
     if (t >= t_.back()) return {s_.back(), std::sqrt(x_.back()), u_[u_.size() - 2]};
     const size_t i = static_cast<size_t>(std::upper_bound(t_.begin(), t_.end(), t) - t_.begin()) - 1;
     const double tau = t - t_[i], v = std::sqrt(x_[i]), a = u_[i];
-    return {std::min(s_[i] + v * tau + 0.5 * a * tau * tau, s_[i + 1]), v + a * tau, a};
+    // Strictly before the next grid point: where it is a breakpoint of the path, the path is then
+    // evaluated on this interval's side of it.
+    return {std::min(s_[i] + v * tau + 0.5 * a * tau * tau, std::nextafter(s_[i + 1], s_[i])), v + a * tau, a};
 }
 
 }  // namespace scarasim
