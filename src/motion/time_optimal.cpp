@@ -112,6 +112,7 @@ struct IntervalRows {
     double d0[2] = {0.0, 0.0}, d1[2] = {0.0, 0.0};  // q' at the start and at the end
     double inv_eps = 0.0;
     bool coulomb = false;
+    bool friction = false;  // some row has a friction term
     double x_cap = kInf, y_cap = kInf;  // the velocity limits
     double delta = 0.0;
 
@@ -156,6 +157,7 @@ void build_rows(const Limits& lim, const PointData& s, const PointData& e, doubl
     ir.delta = delta;
     ir.inv_eps = lim.inv_eps;
     ir.coulomb = lim.coulomb();
+    ir.friction = lim.torque && (lim.friction(0) || lim.friction(1));
     for (int j = 0; j < 2; ++j) ir.d0[j] = s.dq[j], ir.d1[j] = e.dq[j];
     const double h = 1.0 / (2.0 * delta);
     if (lim.torque)
@@ -394,6 +396,7 @@ void linearise(const IntervalRows& ir, double xg, double yg, const Interval& nex
 
 // The controllable set K_i of interval i from K_{i+1} = next: the x from which some u reaches next
 // with every limit held at both ends.
+// `guess`: where the top of K_i is expected.
 Interval controllable(const IntervalRows& ir, const Interval& next, double guess) {
     const double z_chord = std::max({next.hi, guess, 1e-12});
     const double two_delta = 2.0 * ir.delta;
@@ -412,7 +415,9 @@ Interval controllable(const IntervalRows& ir, const Interval& next, double guess
         }
         const Interval us = feasible_u(lp, xs.hi);
         const double y = std::clamp(xs.hi + two_delta * 0.5 * (us.lo + us.hi), std::max(next.lo, 0.0), next.hi);
-        const bool settled = k.hi == k.hi && std::abs(xs.hi - k.hi) <= 1e-13 * xs.hi;
+        // Without friction in any row the program is exact at once; with it, once the top lies within 1e-7
+        // of where friction was linearised (the tangent's error is then ~1e-14 of it).
+        const bool settled = !ir.friction || (std::abs(xs.hi - xg) <= 1e-7 * xs.hi && std::abs(y - yg) <= 1e-7 * std::max(y, xs.hi));
         k = xs;
         xg = xs.hi;
         yg = std::isfinite(y) ? y : yg;
@@ -485,7 +490,7 @@ double dynamic_limit(const Limits& lim, const PointData& p, double guess) {
         lp.add(0.0, -1.0, 0.0);
         const Interval xs = feasible_x(lp);
         if (xs.empty() || !std::isfinite(xs.hi)) return xs.empty() ? 0.0 : kInf;
-        const bool settled = std::abs(xs.hi - hi) <= 1e-12 * xs.hi;
+        const bool settled = !lim.friction(0) && !lim.friction(1) ? true : std::abs(xs.hi - hi) <= 1e-9 * xs.hi;
         hi = xs.hi;
         if (settled) break;
         xg = std::max(hi, 1e-12);
@@ -692,7 +697,10 @@ void Solver::backward() {
     double guess = x_end;
     for (size_t i = n - 1; i-- > 0;) {
         rows_of(i, ir);
-        k[i] = controllable(ir, k[i + 1], std::max(guess, k[i + 1].hi));
+        // The top of K_i expected from the two after it.
+        if (i + 2 < n && std::isnan(pinned_[i + 1]))
+            guess = std::max(0.0, k[i + 1].hi + (k[i + 1].hi - k[i + 2].hi) * (s[i + 1] - s[i]) / (s[i + 2] - s[i + 1]));
+        k[i] = controllable(ir, k[i + 1], std::max(guess, 1e-300));
         if (k[i].empty())
             throw TimeOptimalFailure("time-optimal profile: no motion satisfies the limits at " + where(s[i]) +
                                          (std::isnan(pinned_[i + 1]) || i + 2 == n
@@ -710,7 +718,7 @@ void Solver::backward() {
                                          s[i]);
             k[i] = {v, v};
         }
-        guess = k[i].hi;
+        guess = k[i].hi;  // (for the next when it has no two after it)
     }
     const double x_start = pinned_.front();
     if (x_start > k[0].hi * (1.0 + 1e-9) || x_start < k[0].lo * (1.0 - 1e-9))
