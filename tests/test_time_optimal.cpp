@@ -310,7 +310,7 @@ TEST(TimeOptimalEndSpeeds, AskedSpeedsAreHonouredOrRefused) {
               std::string::npos);
     EXPECT_NE(failure("  - {type: line, to: [0.40, 0.0], profile: time_optimal, end_speed: 0.5}\n"
                       "  - {type: line, to: [0.40, 0.15], profile: time_optimal, start_speed: 0.6}\n")
-                  .find("motion[1].start_speed: 0.6 m/s differs from motion[0].end_speed 0.5 m/s"),
+                  .find("motion[1].start_speed: 0.6 m/s differs from the end_speed of the move before, 0.5 m/s"),
               std::string::npos);
     // A speed asked of another profile is an input error.
     try {

@@ -164,9 +164,8 @@ std::string speed_unit(const Segment& seg) { return std::holds_alternative<Joint
 std::string why_it_stops(const std::vector<MotionSpec>& motion, const std::vector<Segment>& segments, size_t i,
                          const std::vector<Geometry>& geometry, const std::vector<bool>& optimal) {
     if (i + 1 >= segments.size()) return "the motion ends there";
-    const Segment& next = segments[i + 1];
-    const MotionSpec& m = motion[static_cast<size_t>(next.index)];
-    if (m.type == MotionType::dwell) return motion_key(static_cast<size_t>(next.index)) + " is a dwell";
+    if (motion[static_cast<size_t>(segments[i].index)].type == MotionType::dwell) return "the move before is a dwell";
+    if (motion[static_cast<size_t>(segments[i + 1].index)].type == MotionType::dwell) return "the next move is a dwell";
     if (!optimal[i] || !optimal[i + 1])
         return "the " + std::string(optimal[i] ? "next" : "previous") + " move runs with a " +
                to_string(effective_profile(motion[static_cast<size_t>(segments[optimal[i] ? i + 1 : i].index)])) +
@@ -250,9 +249,9 @@ void time_optimal_scalings(const RobotModel& model, const std::vector<MotionSpec
             const std::optional<double> b = start[k + 1] ? std::optional<double>(*start[k + 1] * scale[l + 1]) : std::nullopt;
             if (a && b && std::abs(*a - *b) > 1e-9 * std::max(*a, *b))
                 throw TaskFailure(motion_key(static_cast<size_t>(segments[k + 1].index)) + ".start_speed",
-                                  format_number(*start[k + 1]) + " " + speed_unit(segments[k + 1]) + " differs from " +
-                                      motion_key(static_cast<size_t>(segments[k].index)) + ".end_speed " + format_number(*end[k]) +
-                                      " " + speed_unit(segments[k]) + " at the junction where the two blend (" +
+                                  format_number(*start[k + 1]) + " " + speed_unit(segments[k + 1]) +
+                                      " differs from the end_speed of the move before, " + format_number(*end[k]) + " " +
+                                      speed_unit(segments[k]) + ", at the junction where the two blend (" +
                                       format_significant(*a / scale[l + 1]) + " " + speed_unit(segments[k + 1]) + " would match it)");
             if (a || b) options.speeds.emplace_back(offset[l + 1], a ? *a : *b);
         }
@@ -260,8 +259,7 @@ void time_optimal_scalings(const RobotModel& model, const std::vector<MotionSpec
         options.describe_position = [&](double s) {
             if (single) return "s = " + format_significant(s);
             const size_t l = leg_at(s);
-            return "s = " + format_significant((s - offset[l]) / scale[l]) + " of " +
-                   motion_key(static_cast<size_t>(segments[first + l].index));
+            return "s = " + format_significant((s - offset[l]) / scale[l]) + " of this move";
         };
         JointPath combined = geometry[first].path;
         if (!single)
@@ -279,8 +277,8 @@ void time_optimal_scalings(const RobotModel& model, const std::vector<MotionSpec
             const size_t l = std::isfinite(e.s()) ? std::min(leg_at(e.s()), last - first) : 0;
             std::string message = e.message();
             if (!single)
-                message += " (on the path blended from " + motion_key(static_cast<size_t>(segments[first].index)) + " to " +
-                           motion_key(static_cast<size_t>(segments[last].index)) + ")";
+                message += " (optimised as one path with the " + std::to_string(last - first) +
+                           " move(s) it blends with at tangent junctions)";
             throw TaskFailure(motion_key(static_cast<size_t>(segments[first + l].index)), message);
         }
         for (size_t k = first; k <= last; ++k) {
