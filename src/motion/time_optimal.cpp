@@ -424,10 +424,20 @@ Interval controllable(const IntervalRows& ir, const Interval& next, double guess
         if (settled) break;
     }
     if (k.empty() || !std::isfinite(k.hi)) return k.empty() ? k : Interval{k.lo, k.hi};
-    // The top exactly: some y in next must be reachable from it.
+    // The top exactly: some y in next must be reachable from it. Where rounding puts the program's top a
+    // hair outside, backing off by 1e-14 .. 1e-8 of it finds the exact one; else bisection.
     if (largest_y(ir, k.hi, next.lo, next.hi) < 0.0) {
         double lo = k.lo, hi = k.hi;
-        if (largest_y(ir, lo, next.lo, next.hi) < 0.0) {
+        for (double back : {1e-14, 1e-12, 1e-10, 1e-8}) {
+            const double x = k.hi * (1.0 - back);
+            if (x < k.lo) break;
+            if (largest_y(ir, x, next.lo, next.hi) >= 0.0) {
+                lo = x;
+                break;
+            }
+            hi = x;
+        }
+        if (lo == k.lo && largest_y(ir, lo, next.lo, next.hi) < 0.0) {
             // Neither end is feasible exactly: look for a feasible point in between.
             bool found = false;
             for (int i = 1; i < 64 && !found; ++i) {
@@ -436,7 +446,7 @@ Interval controllable(const IntervalRows& ir, const Interval& next, double guess
             }
             if (!found) return {1.0, 0.0};
         }
-        for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+        for (int i = 0; i < 200 && hi - lo > 1e-14 * hi; ++i) {
             const double mid = 0.5 * (lo + hi);
             (largest_y(ir, mid, next.lo, next.hi) >= 0.0 ? lo : hi) = mid;
         }
