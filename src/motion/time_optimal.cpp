@@ -52,13 +52,12 @@ Limits limits_of(const RobotModel& model) {
 
 // tau = a u + b x + c + f(dq sqrt(x)) at one point of the path.
 struct PointData {
-    Vec2 q, dq, ddq;  // q, q', q''
-    Vec2 a, b, c;     // M q', M q'' + b(q, q'), g(q)
+    Vec2 dq, ddq;  // q', q''
+    Vec2 a, b, c;  // M q', M q'' + b(q, q'), g(q)
 };
 
 PointData point_data(const RobotModel& model, const JointPathPoint& p) {
     PointData d;
-    d.q = p.q;
     d.dq = p.dq;
     d.ddq = p.ddq;
     const Mat2 m = mass_matrix(model, p.q);
@@ -552,7 +551,11 @@ public:
 
     std::vector<double> s, x, u, t;
     std::vector<Interval> k;
-    std::vector<PointData> right, left;  // each grid point from the right (start of interval i) and left
+    std::vector<Vec2> q;             // at the grid points
+    std::vector<PointData> right;    // each grid point from the right (the start of interval i)
+    const PointData& left(size_t i) const {  // and from the left (the end of interval i - 1)
+        return left_slot_[i] < 0 ? right[i] : left_[static_cast<size_t>(left_slot_[i])];
+    }
     double smallest_factor = 1.0;
     int passes = 0;
     Limits lim;
@@ -565,7 +568,8 @@ private:
     bool tighten();  // true where some limit was exceeded between grid points (and is now tightened)
     bool resolve_coulomb();  // true where the Coulomb bound of an interval was dropped
     void rows_of(size_t i, IntervalRows& ir) const {
-        build_rows(lim, right[i], left[i + 1], s[i + 1] - s[i], factors_[i], rest_[i], rest_[i + 1], quick_[i], ir);
+        build_rows(lim, right[i], left(i + 1), s[i + 1] - s[i], factors_.empty() ? kNoFactors : factors_[i], rest_[i], rest_[i + 1],
+                   quick_[i], ir);
     }
 
     std::string where(double at) const {
@@ -575,7 +579,10 @@ private:
     std::function<std::string(double)> describe_;
     std::vector<double> pinned_;  // x prescribed at each grid point (NaN: free)
     std::vector<bool> rest_;      // x prescribed 0
-    std::vector<Factors> factors_;
+    std::vector<PointData> left_;  // at breakpoints only
+    std::vector<int> left_slot_;   // where in left_ (-1: the same as right)
+    static inline const Factors kNoFactors{};
+    std::vector<Factors> factors_;  // per interval, once some limit is lowered (empty: none)
     // Per interval, the joints (bits) whose Coulomb friction may change faster than the check between
     // grid points resolves: all at first, then those where the first solution says so.
     std::vector<unsigned> quick_;
@@ -652,26 +659,38 @@ Solver::Solver(const RobotModel& model, const JointPath& path, double length, co
     for (size_t i = 0; i < n; ++i) rest_[i] = pinned_[i] == 0.0;
 
     // The path at the grid points (both sides of a breakpoint) and inside each interval.
+    q.resize(n);
     right.resize(n);
-    left.resize(n);
+    left_slot_.assign(n, -1);
     for (size_t i = 0; i < n; ++i) {
-        right[i] = point_data(model, path(s[i]));
-        left[i] = breaks[i] ? point_data(model, path(s[i] - 1e-9 * std::max(1.0, std::abs(s[i])))) : right[i];
-    }
-    sample_begin_.assign(n, 0);
-    for (size_t i = 0; i + 1 < n; ++i) {
-        sample_begin_[i] = sample_theta_.size();
-        std::vector<double> thetas = {0.25, 0.5, 0.75};
-        // Next to a rest point the speed grows like sqrt(s): sample densely towards it.
-        if (rest_[i]) thetas.insert(thetas.begin(), {1.0 / 1024, 1.0 / 256, 1.0 / 64, 1.0 / 16});
-        if (rest_[i + 1]) thetas.insert(thetas.end(), {1.0 - 1.0 / 16, 1.0 - 1.0 / 64, 1.0 - 1.0 / 256, 1.0 - 1.0 / 1024});
-        for (double th : thetas) {
-            sample_theta_.push_back(th);
-            sample_point_.push_back(point_data(model, path(s[i] + th * (s[i + 1] - s[i]))));
+        const JointPathPoint p = path(s[i]);
+        q[i] = p.q;
+        right[i] = point_data(model, p);
+        if (breaks[i]) {
+            left_slot_[i] = static_cast<int>(left_.size());
+            left_.push_back(point_data(model, path(s[i] - 1e-9 * std::max(1.0, std::abs(s[i])))));
         }
     }
+    sample_begin_.assign(n, 0);
+    const size_t rests = static_cast<size_t>(std::count(rest_.begin(), rest_.end(), true));
+    sample_theta_.reserve(3 * (n - 1) + 8 * rests);
+    sample_point_.reserve(3 * (n - 1) + 8 * rests);
+    constexpr double kInner[] = {0.25, 0.5, 0.75};
+    // Next to a rest point the speed grows like sqrt(s): sampled densely towards it.
+    constexpr double kTowardsRest[] = {1.0 / 1024, 1.0 / 256, 1.0 / 64, 1.0 / 16};
+    auto sample = [&](size_t i, double th) {
+        sample_theta_.push_back(th);
+        sample_point_.push_back(point_data(model, path(s[i] + th * (s[i + 1] - s[i]))));
+    };
+    for (size_t i = 0; i + 1 < n; ++i) {
+        sample_begin_[i] = sample_theta_.size();
+        if (rest_[i])
+            for (double th : kTowardsRest) sample(i, th);
+        for (double th : kInner) sample(i, th);
+        if (rest_[i + 1])
+            for (int h = 3; h >= 0; --h) sample(i, 1.0 - kTowardsRest[h]);
+    }
     sample_begin_[n - 1] = sample_theta_.size();
-    factors_.assign(n - 1, Factors{});
     quick_.assign(n - 1, 3u);
 }
 
@@ -683,7 +702,7 @@ void Solver::run() {
         if (!tighten() && !relaxed) break;
     }
     passes = std::min(passes, kMaxPasses);
-    for (const Factors& f : factors_) smallest_factor = std::min(smallest_factor, f.smallest());
+    for (const Factors& f : factors_) smallest_factor = std::min(smallest_factor, f.smallest());  // (none: 1)
 }
 
 void Solver::backward() {
@@ -691,11 +710,11 @@ void Solver::backward() {
     k.assign(n, Interval{0.0, 0.0});
     const double x_end = pinned_.back();
     k[n - 1] = {x_end, x_end};
-    const double end_limit = std::min(dynamic_limit(lim, left[n - 1], x_end), [&] {
+    const double end_limit = std::min(dynamic_limit(lim, left(n - 1), x_end), [&] {
         double cap = kInf;
         if (lim.velocity)
             for (int j = 0; j < 2; ++j)
-                if (left[n - 1].dq[j] != 0.0) cap = std::min(cap, sq(lim.vmax[j] / left[n - 1].dq[j]));
+                if (left(n - 1).dq[j] != 0.0) cap = std::min(cap, sq(lim.vmax[j] / left(n - 1).dq[j]));
         return cap;
     }());
     if (x_end > end_limit * (1.0 + 1e-9))
@@ -783,7 +802,7 @@ bool Solver::resolve_coulomb() {
     for (size_t i = 0; i + 1 < s.size(); ++i)
         for (int j = 0; j < 2; ++j) {
             if (!(quick_[i] & (1u << j)) || lim.fc[j] == 0.0) continue;
-            const double qd0 = right[i].dq[j] * std::sqrt(x[i]), qd1 = left[i + 1].dq[j] * std::sqrt(x[i + 1]);
+            const double qd0 = right[i].dq[j] * std::sqrt(x[i]), qd1 = left(i + 1).dq[j] * std::sqrt(x[i + 1]);
             const double eps = 1.0 / lim.inv_eps;
             const bool slow = std::abs(qd1 - qd0) <= 0.5 * eps && !rest_[i] && !rest_[i + 1];
             const bool saturated = qd0 * qd1 > 0.0 && std::min(std::abs(qd0), std::abs(qd1)) > 10.0 * eps;
@@ -804,7 +823,7 @@ bool Solver::tighten() {
     constexpr int kMaxSamples = 16;
     double theta[kMaxSamples];
     double value[kLimits][kMaxSamples];
-    const std::vector<Factors> current = factors_;  // the factors this solution was made with
+    const std::vector<Factors> current = factors_;  // the factors this solution was made with (empty: none)
     for (size_t i = 0; i + 1 < n; ++i) {
         const size_t b = sample_begin_[i], e = sample_begin_[i + 1];
         const int m = static_cast<int>(e - b) + 2;
@@ -815,14 +834,14 @@ bool Solver::tighten() {
         bool cross[2][2];
         for (int j = 0; j < 2; ++j) {
             coulomb0[j] = lim.fc[j] * std::tanh(right[i].dq[j] * std::sqrt(xi) * lim.inv_eps);
-            coulomb1[j] = lim.fc[j] * std::tanh(left[i + 1].dq[j] * std::sqrt(xe) * lim.inv_eps);
+            coulomb1[j] = lim.fc[j] * std::tanh(left(i + 1).dq[j] * std::sqrt(xe) * lim.inv_eps);
             for (int side = 0; side < 2; ++side)
-                cross[j][side] = needs_cross(lim, j, side == 0 ? 1.0 : -1.0, right[i].dq[j], left[i + 1].dq[j], rest_[i],
+                cross[j][side] = needs_cross(lim, j, side == 0 ? 1.0 : -1.0, right[i].dq[j], left(i + 1).dq[j], rest_[i],
                                              rest_[i + 1], quick_[i] & (1u << j));
         }
         for (int h = 0; h < m; ++h) {
             const double th = h == 0 ? 0.0 : h == m - 1 ? 1.0 : sample_theta_[b + static_cast<size_t>(h) - 1];
-            const PointData& p = h == 0 ? right[i] : h == m - 1 ? left[i + 1] : sample_point_[b + static_cast<size_t>(h) - 1];
+            const PointData& p = h == 0 ? right[i] : h == m - 1 ? left(i + 1) : sample_point_[b + static_cast<size_t>(h) - 1];
             theta[h] = th;
             const double xs = h == 0 ? xi : h == m - 1 ? xe : xi + th * (xe - xi), w = std::sqrt(std::max(xs, 0.0));
             for (int j = 0; j < 2; ++j) {
@@ -844,8 +863,10 @@ bool Solver::tighten() {
         auto check = [&](int l, double limit) {
             const double ratio = estimated_maximum(theta, value[l], m) / limit;
             if (!(ratio > 1.0 + kBetweenTolerance)) return;
+            if (factors_.empty()) factors_.assign(n - 1, Factors{});
             auto lower = [&](size_t at, double by) {
-                factors_[at].f[l] = std::min(factors_[at].f[l], current[at].f[l] * std::max(0.5, 1.0 - by * (ratio - 1.0) - 1e-9));
+                const double was = current.empty() ? 1.0 : current[at].f[l];
+                factors_[at].f[l] = std::min(factors_[at].f[l], was * std::max(0.5, 1.0 - by * (ratio - 1.0) - 1e-9));
             };
             lower(i, 1.5);
             if (i > 0) lower(i - 1, 1.0);
@@ -888,6 +909,7 @@ TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath&
     double mvc = 1.0;
     for (size_t i = 0; i < n; ++i) {
         const PointData& pd = solver.right[i];
+        const Vec2& q = solver.q[i];
         PhasePoint& ph = phase_[i];
         ph.s = s_[i];
         ph.sd = std::sqrt(x_[i]);
@@ -898,7 +920,7 @@ TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath&
         mvc = dynamic_limit(solver.lim, pd, std::isfinite(mvc) && mvc > 0.0 ? mvc : std::max(solver.k[i].hi, 1.0));
         ph.sd_dynamic = std::sqrt(std::max(mvc, 0.0));
         ph.sd_controllable = std::sqrt(std::max(solver.k[i].hi, 0.0));
-        ph.binding = most_used_limit(model, pd.q, pd.dq * ph.sd, pd.dq * u_[i] + pd.ddq * x_[i]);
+        ph.binding = most_used_limit(model, q, pd.dq * ph.sd, pd.dq * u_[i] + pd.ddq * x_[i]);
     }
 }
 
