@@ -312,6 +312,10 @@ TEST(TimeOptimalEndSpeeds, AskedSpeedsAreHonouredOrRefused) {
                       "  - {type: line, to: [0.40, 0.15], profile: time_optimal, start_speed: 0.6}\n")
                   .find("motion[1].start_speed: 0.6 m/s differs from the end_speed of the move before, 0.5 m/s"),
               std::string::npos);
+    // A move of no length stays at rest.
+    EXPECT_NE(failure("  - {type: joint, to: {xy: [0.40, -0.15], elbow: righty}, profile: time_optimal, end_speed: 1}\n")
+                  .find("motion[0].end_speed: 1 1/s on a move of no length"),
+              std::string::npos);
     // A speed asked of another profile is an input error.
     try {
         task_with("  - {type: line, to: [0.40, 0.15], speed: 1, accel: 2, end_speed: 0.5}\n");

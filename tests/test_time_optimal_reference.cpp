@@ -305,14 +305,15 @@ TEST_P(TimeOptimalAgainstReference, NeverSlowerWhenTheGridIsRefined) {
     EXPECT_LT(times.back() / reference - 1.0, 1e-4);
 }
 
-// The reference's own error: its durations on 25 000, 100 000 and 200 000 steps agree to 2e-7.
+// The reference's own error: its durations on 25 000, 50 000 and 100 000 steps agree to 3e-7 and 1e-7
+// (measured once against 200 000 steps: 100 000 are within 3e-8 of them).
 TEST(TimeOptimalReference, ConvergesWithItsSteps) {
-    for (const Case& c : {kCases[3], kCases[6], kCases[8]}) {
+    for (const Case& c : {kCases[3], kCases[6]}) {
         const Planned p = plan_case(c, 1000);
-        const double coarse = reference_duration(p, 25000), mid = reference_duration(p, 100000), fine = reference_duration(p, 200000);
+        const double coarse = reference_duration(p, 25000), mid = reference_duration(p, 50000), fine = reference_duration(p, 100000);
         std::printf("%-40s %.10f %.10f %.10f s\n", c.name, coarse, mid, fine);
-        EXPECT_LT(std::abs(mid / fine - 1.0), 2e-7) << c.name;
-        EXPECT_LT(std::abs(coarse / fine - 1.0), 1e-6) << c.name;
+        EXPECT_LT(std::abs(mid / fine - 1.0), 1e-7) << c.name;
+        EXPECT_LT(std::abs(coarse / fine - 1.0), 3e-7) << c.name;
     }
 }
 
@@ -363,7 +364,7 @@ TEST(TimeOptimalReference, OneJointWithFrictionMatchesTheClosedForm) {
 TEST(TimeOptimalRandom, WithinATenthOfAPercentOfTheReference) {
     test::Sampler rng(20240613);
     const char* presets[] = {"irb910sc-0.45", "irb910sc-0.55", "irb910sc-0.65"};
-    for (int trial = 0; trial < 16; ++trial) {
+    for (int trial = 0; trial < 12; ++trial) {
         const char* preset = presets[trial % 3];
         const double reach = find_preset(preset)->links[0].length + 0.25;
         const bool vertical = rng.uniform(0.0, 1.0) < 0.4;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 
 #include "scarasim/core/error.hpp"
 #include "scarasim/model/dynamics.hpp"
@@ -203,6 +204,12 @@ void time_optimal_scalings(const RobotModel& model, const std::vector<MotionSpec
     // A speed above 0 where the arm must stop cannot be done.
     for (size_t i = 0; i < n; ++i) {
         const std::string key = motion_key(static_cast<size_t>(segments[i].index));
+        const MotionSpec& m = motion[static_cast<size_t>(segments[i].index)];
+        if (!optimal[i] && m.type != MotionType::dwell && effective_profile(m) == ProfileKind::time_optimal)
+            for (const auto& [speed, name] : {std::pair{start[i], ".start_speed"}, std::pair{end[i], ".end_speed"}})
+                if (speed && *speed > 0.0)
+                    throw TaskFailure(key + name, format_number(*speed) + " " + speed_unit(segments[i]) +
+                                                      " on a move of no length: the arm stays where it is");
         if (start[i] && *start[i] > 0.0 && i > 0 && !blend[i - 1] && optimal[i])
             throw TaskFailure(key + ".start_speed", format_number(*start[i]) + " " + speed_unit(segments[i]) +
                                                         " where the arm is at rest: " + why_it_stops(motion, segments, i - 1, geometry, optimal));
