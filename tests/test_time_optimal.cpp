@@ -300,9 +300,9 @@ TEST(TimeOptimalEndSpeeds, AskedSpeedsAreHonouredOrRefused) {
         return "no failure";
     };
     // Too fast to stop in 30 cm; faster than the joints may move; a speed at a corner; two speeds that differ.
-    EXPECT_NE(failure("  - {type: line, to: [0.40, 0.15], profile: time_optimal, start_speed: 10}\n").find("t.yaml:8: motion[0]: time-optimal profile: a start at path speed 10 cannot"),
+    EXPECT_NE(failure("  - {type: line, to: [0.40, 0.15], profile: time_optimal, start_speed: 10}\n").find("t.yaml:8: motion[0]: time-optimal profile: a start at path speed 10 m/s cannot"),
               std::string::npos);
-    EXPECT_NE(failure("  - {type: line, to: [0.40, 0.15], profile: time_optimal, end_speed: 20}\n").find("end speed 20 violates"),
+    EXPECT_NE(failure("  - {type: line, to: [0.40, 0.15], profile: time_optimal, end_speed: 20}\n").find("end speed 20 m/s violates"),
               std::string::npos);
     EXPECT_NE(failure("  - {type: line, to: [0.40, 0.05], profile: time_optimal, end_speed: 0.5}\n"
                       "  - {type: line, to: [0.25, 0.05], profile: time_optimal}\n")

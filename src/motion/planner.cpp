@@ -268,6 +268,10 @@ void time_optimal_scalings(const RobotModel& model, const std::vector<MotionSpec
             const size_t l = leg_at(s);
             return "s = " + format_significant((s - offset[l]) / scale[l]) + " of this move";
         };
+        options.describe_speed = [&](double s, double v) {
+            const size_t l = single ? 0 : leg_at(s);
+            return format_significant(v / scale[l]) + " " + speed_unit(segments[first + l]);
+        };
         JointPath combined = geometry[first].path;
         if (!single)
             combined = [&](double s) {

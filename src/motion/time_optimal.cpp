@@ -575,8 +575,12 @@ private:
     std::string where(double at) const {
         return describe_ ? describe_(at) : "s = " + format_significant(at);
     }
+    std::string speed(double at, double x) const {  // a path speed sqrt(x) at s = at
+        return speed_ ? speed_(at, std::sqrt(x)) : format_significant(std::sqrt(x));
+    }
 
     std::function<std::string(double)> describe_;
+    std::function<std::string(double, double)> speed_;
     std::vector<double> pinned_;  // x prescribed at each grid point (NaN: free)
     std::vector<bool> rest_;      // x prescribed 0
     std::vector<PointData> left_;  // at breakpoints only
@@ -593,7 +597,7 @@ private:
 };
 
 Solver::Solver(const RobotModel& model, const JointPath& path, double length, const TimeOptimalOptions& options)
-    : lim(limits_of(model)), describe_(options.describe_position) {
+    : lim(limits_of(model)), describe_(options.describe_position), speed_(options.describe_speed) {
     // The grid: uniform or given, with points moved onto the breakpoints and the prescribed speeds.
     if (!options.grid_points.empty()) {
         s = options.grid_points;
@@ -718,9 +722,9 @@ void Solver::backward() {
         return cap;
     }());
     if (x_end > end_limit * (1.0 + 1e-9))
-        throw TimeOptimalFailure("time-optimal profile: the end speed " + format_significant(std::sqrt(x_end)) +
+        throw TimeOptimalFailure("time-optimal profile: the end speed " + speed(s.back(), x_end) +
                                      " violates the limits at the end of the path (at most " +
-                                     format_significant(std::sqrt(end_limit)) + " there)",
+                                     speed(s.back(), end_limit) + " there)",
                                  s.back());
     IntervalRows ir;
     double guess = x_end;
@@ -734,16 +738,16 @@ void Solver::backward() {
             throw TimeOptimalFailure("time-optimal profile: no motion satisfies the limits at " + where(s[i]) +
                                          (std::isnan(pinned_[i + 1]) || i + 2 == n
                                               ? std::string(" (are the torque limits too low to hold the arm?)")
-                                              : " (the path speed " + format_significant(std::sqrt(pinned_[i + 1])) +
+                                              : " (the path speed " + speed(s[i + 1], pinned_[i + 1]) +
                                                     " asked at " + where(s[i + 1]) + " cannot be reached or left within the limits)"),
                                      s[i]);
         if (!std::isnan(pinned_[i]) && i > 0) {
             const double v = pinned_[i];
             if (v > k[i].hi * (1.0 + 1e-9) || v < k[i].lo * (1.0 - 1e-9))
-                throw TimeOptimalFailure("time-optimal profile: the path speed " + format_significant(std::sqrt(v)) + " asked at " +
+                throw TimeOptimalFailure("time-optimal profile: the path speed " + speed(s[i], v) + " asked at " +
                                              where(s[i]) + " cannot be brought to the end within the limits (possible there: " +
-                                             format_significant(std::sqrt(std::max(k[i].lo, 0.0))) + " to " +
-                                             format_significant(std::sqrt(k[i].hi)) + ")",
+                                             speed(s[i], std::max(k[i].lo, 0.0)) + " to " +
+                                             speed(s[i], k[i].hi) + ")",
                                          s[i]);
             k[i] = {v, v};
         }
@@ -751,10 +755,10 @@ void Solver::backward() {
     }
     const double x_start = pinned_.front();
     if (x_start > k[0].hi * (1.0 + 1e-9) || x_start < k[0].lo * (1.0 - 1e-9))
-        throw TimeOptimalFailure("time-optimal profile: a start at path speed " + format_significant(std::sqrt(x_start)) +
+        throw TimeOptimalFailure("time-optimal profile: a start at path speed " + speed(0.0, x_start) +
                                      " cannot be brought to the end within the limits (possible: " +
-                                     format_significant(std::sqrt(std::max(k[0].lo, 0.0))) + " to " +
-                                     format_significant(std::sqrt(k[0].hi)) + ")",
+                                     speed(0.0, std::max(k[0].lo, 0.0)) + " to " +
+                                     speed(0.0, k[0].hi) + ")",
                                  0.0);
 }
 

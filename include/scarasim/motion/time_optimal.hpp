@@ -51,8 +51,10 @@ struct TimeOptimalOptions {
     /// grid point nearest to each s is moved onto it.
     std::vector<std::pair<double, double>> speeds;
     /// How messages name a path position (default "s = 0.123"): a path blended from several segments
-    /// names the segment.
+    /// names it along the segment.
     std::function<std::string(double s)> describe_position;
+    /// And a path speed there (default "0.5").
+    std::function<std::string(double s, double speed)> describe_speed;
 };
 
 /// What a time-optimal profile cannot do (exit 1), and where along the path [path unit] (NaN: not at
