@@ -65,7 +65,7 @@ constexpr const char* kTaskList = "batch.tasks.csv";  // a sharded batch's tasks
 // that could not be read (its row says why).
 struct Entry {
     std::string file;
-    std::optional<Task> task;            // a task file's task
+    std::shared_ptr<const Task> task;    // a task file's task (a sweep's variants are made when they run)
     std::shared_ptr<const Sweep> sweep;  // or a sweep and the variant
     size_t variant = 0;
     std::string name, folder;
@@ -212,7 +212,7 @@ BatchList list_tasks(const std::vector<std::string>& files) {
                 Entry e;
                 e.file = file;
                 e.name = tf.task->name;
-                e.task = std::move(tf.task);
+                e.task = std::make_shared<const Task>(std::move(*tf.task));
                 list.entries.push_back(std::move(e));
             }
         } catch (...) {
