@@ -27,8 +27,10 @@ add_executable(scarasim_tests
   test_control.cpp
   test_fuzz_corpus.cpp
   test_sweep.cpp
+  test_json_hash.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json scarasim_warnings)
+target_include_directories(scarasim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io)  # test_json_hash.cpp: content_hash.hpp
 target_link_libraries(scarasim_tests PRIVATE ${SCARASIM_SUNDIALS})  # test_sundials_parts.cpp: SUNDIALS' headers
 target_compile_definitions(scarasim_tests PRIVATE
   SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARASIM_BINARY="$<TARGET_FILE:scarasim>")

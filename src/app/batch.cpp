@@ -361,7 +361,7 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
     std::optional<LockFile> shard_lock;
     if (options.sharded) {
         shard_lock.emplace(folder.file("." + results.substr(0, results.size() - 4) + ".lock"));
-        folder.clear({results});
+        folder.clear({results}, {kTaskList});  // and the temporaries of shards that were killed
         publish_task_list(folder, task_list_text(list, options.shard_count));
     } else {
         folder.clear({results});
