@@ -356,6 +356,10 @@ TEST_F(SweepTest, ShardsInOneFolderMergeIntoTheUnshardedBatchCsv) {
     EXPECT_EQ(none.code, 2) << none.out;
     EXPECT_NE(none.out.find("holds no sharded batch"), std::string::npos) << none.out;
     EXPECT_EQ(scarasim("batch --merge shared sw.yaml").code, 2);
+    const test::Result absent = scarasim("batch --merge nowhere");
+    EXPECT_EQ(absent.code, 2);
+    EXPECT_NE(absent.out.find("'nowhere' does not exist"), std::string::npos) << absent.out;
+    EXPECT_FALSE(fs::exists(dir / "nowhere")) << "no folder made for a merge";
 }
 
 TEST_F(SweepTest, ProgressOnATerminalOnlyWithFailuresAndAnEstimate) {

@@ -440,6 +440,9 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
 }
 
 int merge_batch(const std::string& dir, std::ostream& out, std::ostream& err) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))  // nothing to merge; and no folder is made for it
+        throw InputError("--merge", printable(in_quotes(dir)) + (std::filesystem::exists(dir, ec) ? " is not a folder" : " does not exist"));
     OutputFolder folder(dir, OutputFolder::Wait::yes, &err);
     const std::string list_path = folder.file(kTaskList);
     if (!is_regular_file(list_path))
