@@ -243,6 +243,25 @@ TEST_F(EndToEnd, TimeOptimalCycleReportsMotorSizingAndDrawsThePhasePlane) {
     EXPECT_NE(c.out.find("motor sizing"), std::string::npos);
 }
 
+// configs/blended_path.yaml: a line, a tangent arc and a tangent line (blended), then a corner (a stop).
+TEST_F(EndToEnd, CheckAndSummaryNameTheBlendedJunctions) {
+    const Result c = scarasim("check " + config("blended_path.yaml"));
+    ASSERT_EQ(c.code, 0) << c.out;
+    EXPECT_NE(c.out.find("plan: blended junctions (no stop): motion[0] (line) -> motion[1] (arc); motion[1] (arc) -> "
+                         "motion[2] (line)\n"),
+              std::string::npos)
+        << c.out;
+    ASSERT_EQ(scarasim("run " + config("blended_path.yaml") + " --no-plots -q -o " + out("blended")).code, 0);
+    Json s;
+    ASSERT_TRUE(parse_json_file(dir / "blended" / "summary.json", s));
+    EXPECT_EQ(s.at("plan").at("blended"), Json::parse("[1, 2]"));
+    // Nothing blends in a task with corners only.
+    ASSERT_EQ(scarasim("run " + config("cycle_3kg.yaml") + " --no-plots -q -o " + out("corners")).code, 0);
+    ASSERT_TRUE(parse_json_file(dir / "corners" / "summary.json", s));
+    EXPECT_TRUE(s.at("plan").at("blended").empty());
+    EXPECT_EQ(scarasim("check " + config("cycle_3kg.yaml")).out.find("blended"), std::string::npos);
+}
+
 TEST_F(EndToEnd, AnimateAddsAGif) {
     const Result r = scarasim("run " + config("circle.yaml") + " --animate -q -o " + out("circle"));
     ASSERT_EQ(r.code, 0) << r.out;

@@ -131,6 +131,9 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
         j.begin_object("plan");
         figure("duration", m.duration);
         j.value("segments", static_cast<long>(task.motion.size()));
+        j.begin_array("blended");
+        for (int index : p.blended) j.value("", static_cast<long>(index));
+        j.end_array();
         figure("path_length", m.path_length);
         figures("peak_qd", m.peak_qd);
         figures("peak_qdd", m.peak_qdd);
@@ -212,6 +215,13 @@ void write_unreadable_summary(const std::string& path, const std::string& task_f
 }
 
 void print_plan_report(std::ostream& log, const Task& task, const PlanReport& report) {
+    if (!report.blended.empty()) {
+        log << "plan: blended junctions (no stop):";
+        for (size_t k = 0; k < report.blended.size(); ++k)
+            log << (k ? ";" : "") << " " << task.motion_label(report.blended[k] - 1) << " -> "
+                << task.motion_label(report.blended[k]);
+        log << "\n";
+    }
     if (!report.feasible()) {
         for (const Violation& v : report.violations) log << "plan: " << task.describe(v) << "\n";
         log << "plan: infeasible: no figures (they would describe a motion the robot cannot make)\n";

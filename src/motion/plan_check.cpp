@@ -191,6 +191,9 @@ PlanReport check_plan(const Trajectory& trajectory, const RobotModel& model) {
     m.duration = trajectory.duration();
     m.min_abs_det_j = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < trajectory.segments().size(); ++i) {
+        const Segment& segment = trajectory.segments()[i];
+        if (segment.blended && (report.blended.empty() || report.blended.back() != segment.index))
+            report.blended.push_back(segment.index);
         SegmentJudge judge(trajectory, model, i, report.violations);
         judge.check_geometry();
         judge.check_limits();

@@ -60,6 +60,9 @@ struct PlanReport {
     PlanMetrics metrics;
     /// Geometry first (it explains the rest), then in time order.
     std::vector<Violation> violations;
+    /// Motion entries (indices from 0) that start without stopping where the previous entry ends: the
+    /// junctions blended by the time-optimal profile (Segment::blended).
+    std::vector<int> blended;
     bool feasible() const { return violations.empty(); }
 };
 
