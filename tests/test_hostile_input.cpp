@@ -103,6 +103,9 @@ TEST_F(HostileInput, BadTaskFilesAreLocatedInputErrors) {
         special("zero.yaml", [](const fs::path& p) { fs::create_symlink("/dev/zero", p); }, "zero.yaml: is a character device"),
         special("random.ini", [](const fs::path& p) { fs::create_symlink("/dev/urandom", p); }, "random.ini: is a character device"),
         special("missing.yaml", [](const fs::path&) {}, "missing.yaml: cannot open the task file: No such file or directory"),
+        // Named as what it is, whatever the name ends with.
+        special("folder", [](const fs::path& p) { fs::create_directory(p); }, "folder: is a directory, not a task file"),
+        special("zero", [](const fs::path& p) { fs::create_symlink("/dev/zero", p); }, "zero: is a character device"),
         file("huge.yaml", [] { return std::string(17u << 20, 'a'); }, "huge.yaml: is 17 MiB; a task file may have at most 1 MiB"),
         file("large.ini", [] { return repeat("; a comment line of the INI file\n", 70000); }, "large.ini: is 2.2 MiB; a task file may have at most 1 MiB"),
         file("laughs.yaml", billion_laughs, "laughs.yaml:5: e: more than 100000 values"),

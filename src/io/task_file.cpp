@@ -470,8 +470,9 @@ Task parse_task(const std::string& text, const std::string& file, TaskFormat for
 }
 
 Task load_task(const std::string& path) {
-    const TaskFormat format = task_format_of(path);
-    return parse_task(read_input_file(path, "task file", kMaxTaskFileBytes), path, format);
+    // Read first: a folder, a device or a missing file is named as such, whatever its name ends with.
+    const std::string text = read_input_file(path, "task file", kMaxTaskFileBytes);
+    return parse_task(text, path, task_format_of(path));
 }
 
 }  // namespace scarasim
