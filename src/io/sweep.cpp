@@ -321,7 +321,7 @@ Task Sweep::task(size_t k) const {
 }
 
 TaskFile read_task_file(const std::string& path) {
-    const TaskFormat format = task_format_of(path);
+    TaskFormat format = TaskFormat::yaml;
     const ConfigNode root = read_task_tree(path, format);
     TaskFile out;
     if (is_sweep(root)) out.sweep = std::make_shared<const Sweep>(root, path, format);

@@ -479,8 +479,10 @@ Task parse_task(const std::string& text, const std::string& file, TaskFormat for
     return task_from_tree(root, file, format);
 }
 
-ConfigNode read_task_tree(const std::string& path, TaskFormat format) {
+ConfigNode read_task_tree(const std::string& path, TaskFormat& format) {
+    // Read first, as load_task: a folder, a device or a missing file is named as such, whatever its name.
     const std::string text = read_input_file(path, "task file", kMaxTaskFileBytes);
+    format = task_format_of(path);
     return format == TaskFormat::yaml ? parse_yaml(text, path) : parse_ini(text, path);
 }
 

@@ -26,7 +26,8 @@ Task task_from_tree(const ConfigNode& root, const std::string& file);
 /// ("[motion.3] speed").
 Task task_from_tree(const ConfigNode& root, const std::string& file, TaskFormat format);
 
-/// Reads a task file's tree (YAML or INI by the extension; read_input_file's rules), unchecked.
-ConfigNode read_task_tree(const std::string& path, TaskFormat format);
+/// Reads a task file's tree, unchecked (read_input_file's rules; then YAML or INI by the extension, which
+/// it sets `format` to).
+ConfigNode read_task_tree(const std::string& path, TaskFormat& format);
 
 }  // namespace scarasim
