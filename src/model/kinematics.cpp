@@ -136,39 +136,116 @@ std::array<IkSolution, 2> inverse_kinematics(const RobotModel& model, const Vec2
     return {solution_for(model, g, Elbow::righty), solution_for(model, g, Elbow::lefty)};
 }
 
-NumericalIkResult inverse_kinematics_numerical(const RobotModel& model, const Vec2& p, const Vec2& seed,
-                                               const NumericalIkOptions& options) {
+namespace {
+
+struct Descent {
+    Vec2 q;
+    double error;
+    double lambda;
+    int iterations;
+};
+
+// Iterations in a row without 0.1 % progress after which a descent is taken to be stuck.
+constexpr int kStallIterations = 8;
+
+// One damped-least-squares descent from `start` (inside the limits), at most `max_iterations` steps.
+Descent descend(const RobotModel& model, const Vec2& p, const Vec2& start, const NumericalIkOptions& options,
+                int start_index, int iterations_before) {
     const Vec2 lo = model.q_min(), hi = model.q_max();
-    NumericalIkResult r;
-    r.q = seed.cwiseMax(lo).cwiseMin(hi);
-    r.error = (p - tip_position(model, r.q)).norm();
-    double lambda = options.damping;
-    while (r.error > options.tolerance && r.iterations < options.max_iterations) {
-        ++r.iterations;
-        const Mat2 j = jacobian(model, r.q);
-        const Vec2 e = p - tip_position(model, r.q);
-        const Mat2 a = j * j.transpose() + lambda * lambda * Mat2::Identity();
+    Descent d{start, (p - tip_position(model, start)).norm(), options.damping, 0};
+    int stalled = 0;  // iterations in a row that reduced the error by less than 0.1 %
+    while (d.error > options.tolerance && d.iterations < options.max_iterations) {
+        ++d.iterations;
+        const Mat2 j = jacobian(model, d.q);
+        const Vec2 e = p - tip_position(model, d.q);
+        const double lambda2 = d.lambda * d.lambda;
+        const Mat2 a = j * j.transpose() + lambda2 * Mat2::Identity();
         Vec2 step = j.transpose() * a.inverse() * e;
         // Active set: a joint at its limit that the step pushes further out is frozen, and the
         // other joint takes the one-dimensional damped step alone.
         for (int k = 0; k < 2; ++k) {
-            const bool blocked = (r.q[k] <= lo[k] && step[k] < 0.0) || (r.q[k] >= hi[k] && step[k] > 0.0);
+            const bool blocked = (d.q[k] <= lo[k] && step[k] < 0.0) || (d.q[k] >= hi[k] && step[k] > 0.0);
             if (!blocked) continue;
             const int other = 1 - k;
             step[k] = 0.0;
-            step[other] = j.col(other).dot(e) / (j.col(other).squaredNorm() + lambda * lambda);
+            step[other] = j.col(other).dot(e) / (j.col(other).squaredNorm() + lambda2);
         }
-        const Vec2 candidate = (r.q + step).cwiseMax(lo).cwiseMin(hi);
+        const Vec2 candidate = (d.q + step).cwiseMax(lo).cwiseMin(hi);
         const double error = (p - tip_position(model, candidate)).norm();
-        if (error < r.error) {
-            r.q = candidate;
-            r.error = error;
-            lambda = std::max(lambda * 0.5, 1.0e-12);
+        const bool accepted = error < d.error;
+        if (options.trace)
+            options.trace->push_back({start_index, iterations_before + d.iterations, accepted ? candidate : d.q,
+                                      accepted ? error : d.error, candidate - d.q, d.lambda, accepted});
+        if (accepted) {
+            // A descent that no longer moves is at a constrained minimum: stop (a restart follows).
+            stalled = (error > d.error * 0.999) ? stalled + 1 : 0;
+            d.q = candidate;
+            d.error = error;
+            d.lambda = std::max(d.lambda * 0.5, 1.0e-12);
         } else {
-            lambda = std::min(lambda * 4.0, 1.0e3);
+            ++stalled;
+            d.lambda = std::min(d.lambda * 4.0, 1.0e3);
+        }
+        if (stalled >= kStallIterations) break;
+    }
+    return d;
+}
+
+// The restart seeds: q1 at 1/8, 3/8, 5/8, 7/8 of its range and at the point's bearing (when inside the
+// limits), q2 at 1/8, 3/8, 5/8, 7/8 of its range; sorted by distance from the caller's seed.
+constexpr int kRestartSeeds = 20;
+
+std::array<Vec2, kRestartSeeds> restart_seeds(const RobotModel& model, const Vec2& p, const Vec2& seed, int& count) {
+    const Vec2 lo = model.q_min(), hi = model.q_max();
+    std::array<double, 5> q1s;
+    int n1 = 0;
+    for (int k = 1; k <= 7; k += 2) q1s[static_cast<size_t>(n1++)] = lo[0] + (hi[0] - lo[0]) * k / 8.0;
+    const double bearing = fit_turn(std::atan2(p.y(), p.x()), lo[0], hi[0]);
+    if (bearing >= lo[0] && bearing <= hi[0]) q1s[static_cast<size_t>(n1++)] = bearing;
+    std::array<Vec2, kRestartSeeds> seeds;
+    count = 0;
+    for (int i = 0; i < n1; ++i)
+        for (int k = 1; k <= 7; k += 2) seeds[static_cast<size_t>(count++)] = Vec2(q1s[static_cast<size_t>(i)], lo[1] + (hi[1] - lo[1]) * k / 8.0);
+    std::stable_sort(seeds.begin(), seeds.begin() + count,
+                     [&](const Vec2& a, const Vec2& b) { return (a - seed).squaredNorm() < (b - seed).squaredNorm(); });
+    return seeds;
+}
+
+NumericalIkStatus classify_failure(const RobotModel& model, const Vec2& p) {
+    const std::array<IkSolution, 2> closed = inverse_kinematics(model, p);
+    if (closed[0].status == IkStatus::beyond_reach) return NumericalIkStatus::beyond_reach;
+    if (closed[0].status == IkStatus::inside_inner_hole) return NumericalIkStatus::inside_inner_hole;
+    if (!closed[0].ok() && !closed[1].ok()) return NumericalIkStatus::outside_joint_limit;
+    return NumericalIkStatus::not_converged;
+}
+
+}  // namespace
+
+NumericalIkResult inverse_kinematics_numerical(const RobotModel& model, const Vec2& p, const Vec2& seed,
+                                               const NumericalIkOptions& options) {
+    const Vec2 lo = model.q_min(), hi = model.q_max();
+    NumericalIkResult r;
+    r.start = seed.cwiseMax(lo).cwiseMin(hi);
+    Descent best = descend(model, p, r.start, options, 0, 0);
+    r.iterations = best.iterations;
+    if (best.error > options.tolerance && options.restarts) {
+        int count = 0;
+        const std::array<Vec2, kRestartSeeds> seeds = restart_seeds(model, p, seed, count);
+        for (int k = 0; k < count && best.error > options.tolerance; ++k) {
+            ++r.restarts;
+            const Descent d = descend(model, p, seeds[static_cast<size_t>(k)], options, r.restarts, r.iterations);
+            r.iterations += d.iterations;
+            if (d.error < best.error) {
+                best = d;
+                r.start = seeds[static_cast<size_t>(k)];
+            }
         }
     }
+    r.q = best.q;
+    r.error = best.error;
+    r.damping = best.lambda;
     r.converged = r.error <= options.tolerance;
+    r.status = r.converged ? NumericalIkStatus::converged : classify_failure(model, p);
     return r;
 }
 

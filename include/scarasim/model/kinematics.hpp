@@ -4,6 +4,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "scarasim/core/enum_names.hpp"
 #include "scarasim/model/robot_model.hpp"
@@ -66,22 +67,58 @@ IkSolution inverse_kinematics(const RobotModel& model, const Vec2& p, Elbow elbo
 /// Both configurations: [0] righty, [1] lefty.
 std::array<IkSolution, 2> inverse_kinematics(const RobotModel& model, const Vec2& p);
 
-struct NumericalIkOptions {
-    int max_iterations = 100;
-    double tolerance = 1.0e-13;  ///< tip position error to stop at [m]
-    double damping = 1.0e-3;     ///< Levenberg–Marquardt lambda [m]
+/// One iteration of the numerical IK, for a trace (`NumericalIkOptions::trace`).
+struct NumericalIkIteration {
+    int start = 0;              ///< 0: from the seed; k: the k-th restart
+    int iteration = 0;          ///< 1-based, counted over all starts
+    Vec2 q = Vec2::Zero();      ///< joint angles after the iteration [rad]
+    double error = 0.0;         ///< |p - FK(q)| after it [m]
+    Vec2 step = Vec2::Zero();   ///< the step tried, after the joint limits [rad]
+    double damping = 0.0;       ///< lambda the step was computed with [m]
+    bool accepted = false;      ///< the step reduced the error (else q stays and lambda grows)
 };
+
+struct NumericalIkOptions {
+    int max_iterations = 100;    ///< per start (the seed and each restart)
+    double tolerance = 1.0e-13;  ///< tip position error to stop at [m]
+    double damping = 1.0e-3;     ///< Levenberg–Marquardt lambda at each start [m]
+    bool restarts = true;        ///< restart from the fixed seeds when a start stops short
+    /// When set, every iteration is appended here (the only allocation; none without a trace).
+    std::vector<NumericalIkIteration>* trace = nullptr;
+};
+
+/// How the numerical IK ended. Only `converged` gives a q at the point; the others say why not
+/// (judged after every start stopped short, by the closed form's classification of the point).
+enum class NumericalIkStatus { converged, beyond_reach, inside_inner_hole, outside_joint_limit, not_converged };
+inline constexpr NameTable<NumericalIkStatus, 5> kNumericalIkStatusNames{
+    {{NumericalIkStatus::converged, "ok"},
+     {NumericalIkStatus::beyond_reach, "beyond reach"},
+     {NumericalIkStatus::inside_inner_hole, "inside inner hole"},
+     {NumericalIkStatus::outside_joint_limit, "no solution within the joint limits"},
+     {NumericalIkStatus::not_converged, "not converged"}}};
+inline const char* to_string(NumericalIkStatus status) { return name_in(kNumericalIkStatusNames, status); }
 
 struct NumericalIkResult {
-    Vec2 q = Vec2::Zero();  ///< [rad], inside the joint limits
+    Vec2 q = Vec2::Zero();  ///< [rad], inside the joint limits: the solution, or the best pose found
     bool converged = false;
-    int iterations = 0;
-    double error = 0.0;  ///< |FK(q) - p| [m]
+    NumericalIkStatus status = NumericalIkStatus::not_converged;
+    int iterations = 0;      ///< over all starts
+    int restarts = 0;        ///< starts after the seed's (0 when the seed's descent converged)
+    Vec2 start = Vec2::Zero();  ///< the start the result descended from (the seed clamped into the limits, or a restart) [rad]
+    double error = 0.0;      ///< |FK(q) - p| [m]
+    double damping = 0.0;    ///< lambda at the end [m]
 };
 
-/// Damped least squares (Levenberg–Marquardt) from `seed`:
+/// Damped least squares (Levenberg–Marquardt) from `seed`, kept inside the joint limits:
 ///   dq = J^T (J J^T + lambda^2 I)^-1 (p - FK(q)), q <- clamp(q + dq, q_min, q_max),
-/// with lambda adapted (halved after a step that reduced the error, doubled otherwise).
+/// with lambda adapted (halved after a step that reduced the error, quadrupled otherwise). A joint at
+/// its limit that the step pushes outwards is frozen and the other takes the one-dimensional damped
+/// step alone (limit-aware step). A descent can still stop at a constrained local minimum against a
+/// limit (21 % of random seeds on the IRB 910SC do): then, with `restarts`, it starts again from
+/// fixed seeds spread over the joint-limit box — q1 at 1/8, 3/8, 5/8, 7/8 of its range and at the
+/// point's bearing, q2 at +-1/4 and +-3/4 of its range from the middle, nearest to `seed` first —
+/// until one converges. None of them uses the closed form. When none converges the point has no
+/// in-limit solution (status from the closed-form classification) or, never seen, `not_converged`.
 NumericalIkResult inverse_kinematics_numerical(const RobotModel& model, const Vec2& p, const Vec2& seed,
                                                const NumericalIkOptions& options = {});
 
