@@ -114,7 +114,7 @@ scarasim_layer(core
 target_include_directories(scarasim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 scarasim_layer(model
   SOURCES src/model/robot_model.cpp src/model/presets.cpp src/model/kinematics.cpp src/model/dynamics.cpp
-          src/model/workspace.cpp
+          src/model/workspace.cpp src/model/jacobian_analysis.cpp src/model/dynamics_terms.cpp
   PUBLIC scarasim_core)
 scarasim_layer(motion
   SOURCES src/motion/time_scaling.cpp src/motion/time_optimal.cpp src/motion/path.cpp src/motion/trajectory.cpp
@@ -134,7 +134,7 @@ scarasim_layer(io
   PRIVATE ${SCARASIM_YAML_INI} Boost::iostreams Boost::filesystem Boost::system)
 target_include_directories(scarasim_io PRIVATE ${INIH_INCLUDE_DIRS})
 scarasim_layer(app
-  SOURCES src/app/run.cpp src/app/run_outputs.cpp src/app/batch.cpp src/app/compare.cpp
+  SOURCES src/app/run.cpp src/app/run_outputs.cpp src/app/batch.cpp src/app/compare.cpp src/app/analysis_reports.cpp
   PUBLIC scarasim_io Threads::Threads)
 
 # The whole library in one target, for programs built on it (tests, benchmarks, consumers).

@@ -4,6 +4,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "scarasim/app/analysis_reports.hpp"
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/model/kinematics.hpp"
@@ -14,32 +15,24 @@ namespace scarasim {
 
 namespace {
 
+std::vector<std::string> plan_columns() {
+    return {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j", "reachable"};
+}
+
+std::vector<std::string> sim_columns(bool with_reference) {
+    std::vector<std::string> columns = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
+                                        "x", "y", "xd", "yd", "energy"};
+    if (with_reference) columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
+    return columns;
+}
+
+void write_columns(JsonWriter& j, const std::string& file, const std::vector<std::string>& columns) {
+    j.begin_array(file);
+    for (const std::string& c : columns) j.begin_object().value("name", c).value("unit", csv_column_unit(c)).end_object();
+    j.end_array();
+}
 
 std::vector<double> vec(const Vec2& v) { return {v[0], v[1]}; }
-
-void write_robot(JsonWriter& j, const RobotParameters& p) {
-    j.begin_object("robot").value("name", p.name).begin_array("links");
-    for (const Link& l : p.links)
-        j.begin_object().value("length", l.length).value("com", l.com).value("mass", l.mass).value("inertia", l.inertia).end_object();
-    j.end_array()
-        .numbers("gravity", vec(p.gravity))
-        .value("payload", p.payload)
-        .numbers("joint_limits_min", vec(p.q_min))
-        .numbers("joint_limits_max", vec(p.q_max));
-    auto optional = [&](const char* key, const std::optional<Vec2>& v) {
-        if (v) j.numbers(key, vec(*v));
-        else j.null(key);
-    };
-    optional("max_velocity", p.max_velocity);
-    optional("max_acceleration", p.max_acceleration);
-    optional("max_torque", p.max_torque);
-    j.begin_object("friction")
-        .numbers("viscous", vec(p.friction.viscous))
-        .numbers("coulomb", vec(p.friction.coulomb))
-        .value("smoothing", p.friction.coulomb_smoothing)
-        .end_object()
-        .end_object();
-}
 
 void write_plots(JsonWriter& j, const PlotsOutcome& plots) {
     j.begin_object("plots").value("status", plots.status);
@@ -54,6 +47,18 @@ void write_plots(JsonWriter& j, const PlotsOutcome& plots) {
 
 }  // namespace
 
+std::string csv_column_unit(const std::string& column) {
+    static const std::pair<const char*, const char*> units[] = {
+        {"t", "s"},       {"q1", "rad"},     {"q2", "rad"},       {"qd1", "rad/s"},    {"qd2", "rad/s"},
+        {"qdd1", "rad/s^2"}, {"qdd2", "rad/s^2"}, {"tau1", "N m"}, {"tau2", "N m"},     {"x", "m"},
+        {"y", "m"},       {"xd", "m/s"},     {"yd", "m/s"},       {"det_j", "m^2"},    {"reachable", "1"},
+        {"energy", "J"},  {"q1_ref", "rad"}, {"q2_ref", "rad"},   {"x_ref", "m"},      {"y_ref", "m"},
+        {"e_xy", "m"}};
+    for (const auto& [name, unit] : units)
+        if (column == name) return unit;
+    return "";
+}
+
 std::string fmt(double v, int digits) {
     std::ostringstream out;
     out.precision(digits);
@@ -63,8 +68,7 @@ std::string fmt(double v, int digits) {
 
 PlanCsv::PlanCsv(const std::string& path, const RobotModel& model, size_t expected_rows)
     : model_(model),
-      csv_(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j", "reachable"},
-           expected_rows) {}
+      csv_(path, plan_columns(), expected_rows) {}
 
 void PlanCsv::row(const PlanRow& r) {
     constexpr double empty = std::numeric_limits<double>::quiet_NaN();
@@ -79,15 +83,6 @@ void PlanCsv::row(const PlanRow& r) {
 }
 
 void PlanCsv::commit() { csv_.commit(); }
-
-namespace {
-std::vector<std::string> sim_columns(bool with_reference) {
-    std::vector<std::string> columns = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
-                                        "x", "y", "xd", "yd", "energy"};
-    if (with_reference) columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
-    return columns;
-}
-}  // namespace
 
 SimCsv::SimCsv(const std::string& path, bool with_reference, size_t expected_rows)
     : with_reference_(with_reference), csv_(path, sim_columns(with_reference), expected_rows) {}
@@ -114,7 +109,7 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
         .value("exit_code", result.exit_code);
     if (!result.error.empty()) j.value("error", result.error);
     j.value("units", "SI; angles in rad");
-    write_robot(j, task.robot);
+    write_robot_json(j, task.robot);
     if (result.plan) {
         // The figures of a plan are true only of a feasible one: an infeasible plan's are null.
         const PlanReport& p = *result.plan;
@@ -185,9 +180,19 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
                 .value("position", s.limit_event->position)
                 .value("velocity", s.limit_event->velocity)
                 .end_object();
-        j.value("wall_time", s.wall_time).end_object();
+        j.end_object();
     }
     write_plots(j, result.plots);
+    // The CSV files written, each with its columns and their units.
+    j.begin_object("columns");
+    if (result.plan) write_columns(j, "plan.csv", plan_columns());
+    if (result.simulation) write_columns(j, "sim.csv", sim_columns(result.plan.has_value()));
+    j.end_object();
+    // The one part that differs between two runs of the same task: how long it took.
+    j.begin_object("timing");
+    if (result.simulation) j.value("simulation_wall_time", result.simulation->wall_time);
+    else j.null("simulation_wall_time");
+    j.end_object();
     j.end_object();
     file.commit();
 }

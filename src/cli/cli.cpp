@@ -5,6 +5,9 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <sstream>
 #include <functional>
 #include <iostream>
 #include <ostream>
@@ -15,6 +18,7 @@
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/core/error.hpp"
 #include "scarasim/model/kinematics.hpp"
+#include "scarasim/app/analysis_reports.hpp"
 #include "scarasim/app/batch.hpp"
 #include "scarasim/app/compare.hpp"
 #include "scarasim/io/output_files.hpp"
@@ -30,16 +34,6 @@
 namespace scarasim {
 
 namespace {
-
-std::string fixed(double value, int significant = 10) {
-    char buffer[64];
-    std::snprintf(buffer, sizeof buffer, "%.*g", significant, value);
-    return buffer;
-}
-
-std::string pair(const Vec2& v, int significant = 10) {
-    return "(" + fixed(v[0], significant) + ", " + fixed(v[1], significant) + ")";
-}
 
 // --robot P (a preset name) or --task T (the robot of a task file); the default preset otherwise.
 struct RobotChoice {
@@ -64,85 +58,83 @@ struct RobotChoice {
     }
 };
 
-int command_fk(const RobotChoice& robot, const Vec2& angles, bool radians, std::ostream& out) {
+ReportFormat format_of(bool json) { return json ? ReportFormat::json : ReportFormat::text; }
+
+int command_fk(const RobotChoice& robot, const Vec2& angles, bool radians, bool json, std::ostream& out) {
     if (!angles.allFinite()) throw InputError("fk", "joint angles must be finite numbers");
     const RobotModel model = robot.model();
-    const Vec2 q = radians ? angles : deg_to_rad(angles);
-    const ArmPose pose = forward_kinematics(model, q);
-    out << "robot        " << model.parameters().name << "\n"
-        << "q            " << pair(rad_to_deg(q)) << " deg = " << pair(q) << " rad\n"
-        << "elbow        " << pair(pose.elbow) << " m\n"
-        << "tip          " << pair(pose.tip) << " m\n"
-        << "det J        " << fixed(jacobian_determinant(model, q)) << " m^2\n"
-        << "in limits    " << (within_joint_limits(model, q) ? "yes" : "no") << "\n";
+    report_fk(out, model, radians ? angles : deg_to_rad(angles), format_of(json));
     return 0;
 }
 
-int command_ik(const RobotChoice& robot, const Vec2& point, const std::string& elbow, std::ostream& out) {
+struct IkRequest {
+    std::string elbow = "both";
+    std::string method = "closed";
+    std::vector<std::string> from;  // Q1 Q2, degrees unless --rad
+    bool radians = false, trace = false, json = false;
+};
+
+int command_ik(const RobotChoice& robot, const Vec2& point, const IkRequest& request, const std::optional<Vec2>& from,
+               std::ostream& out) {
     if (!point.allFinite()) throw InputError("ik", "point coordinates must be finite numbers");
     const RobotModel model = robot.model();
-    out << "robot   " << model.parameters().name << "   point " << pair(point) << " m   reach "
-        << fixed(model.inner_radius()) << " .. " << fixed(model.reach()) << " m\n";
-    bool any_ok = false;
-    for (const IkSolution& s : inverse_kinematics(model, point)) {
-        if (elbow != "both" && elbow != to_string(s.elbow)) continue;
-        any_ok = any_ok || s.ok();
-        out << (s.elbow == Elbow::righty ? "righty  " : "lefty   ");
-        if (s.status == IkStatus::beyond_reach || s.status == IkStatus::inside_inner_hole)
-            out << "unreachable: " << s.describe() << "\n";
-        else
-            out << "q = " << pair(rad_to_deg(s.q)) << " deg   " << (s.ok() ? "ok" : s.describe()) << "\n";
+    if (request.method == "numerical") {
+        // Without --from: the middle of the joint-limit box.
+        const Vec2 start = from ? (request.radians ? *from : deg_to_rad(*from)) : Vec2(0.5 * (model.q_min() + model.q_max()));
+        return report_ik_numerical(out, model, point, start, request.trace, format_of(request.json)) ? 0 : 1;
     }
-    return any_ok ? 0 : 1;
+    std::optional<Elbow> only;
+    if (request.elbow != "both") only = request.elbow == "righty" ? Elbow::righty : Elbow::lefty;
+    return report_ik(out, model, point, only, format_of(request.json)) ? 0 : 1;
 }
 
-int command_presets(std::ostream& out) {
-    for (const Preset& preset : presets()) {
-        const RobotParameters& p = preset.parameters;
-        out << preset.name << (preset.name == default_preset_name() ? " (default)" : "") << "\n"
-            << "  " << preset.description << "\n";
-        for (int i = 0; i < 2; ++i) {
-            const Link& l = p.links[static_cast<size_t>(i)];
-            out << "  link " << i + 1 << ": length " << fixed(l.length) << " m, com " << fixed(l.com)
-                << " m, mass " << fixed(l.mass) << " kg (assumed), inertia " << fixed(l.inertia, 6)
-                << " kg m^2 (assumed, uniform rod m L^2/12)\n";
-        }
-        out << "  joint limits: " << pair(rad_to_deg(Vec2(p.q_min[0], p.q_max[0]))) << " deg, "
-            << pair(rad_to_deg(Vec2(p.q_min[1], p.q_max[1]))) << " deg\n";
-        if (p.max_velocity) out << "  max velocity: " << pair(rad_to_deg(*p.max_velocity)) << " deg/s\n";
-        out << "  gravity: " << pair(p.gravity) << " m/s^2 (horizontal plane), payload " << fixed(p.payload)
-            << " kg (rated 3, max 6)\n";
-    }
+int command_jacobian(const RobotChoice& robot, const Vec2& angles, bool radians, bool json, std::ostream& out) {
+    const RobotModel model = robot.model();
+    report_jacobian(out, model, radians ? angles : deg_to_rad(angles), format_of(json));
     return 0;
 }
 
-int command_envelope(const RobotChoice& robot, const std::string& png, const std::string& csv, std::ostream& out) {
+int command_dynamics(const RobotChoice& robot, const std::vector<double>& state, const std::optional<Vec2>& tau,
+                     bool radians, bool json, std::ostream& out) {
+    const RobotModel model = robot.model();
+    auto to_si = [&](double a, double b) { return radians ? Vec2(a, b) : deg_to_rad(Vec2(a, b)); };
+    const Vec2 q = to_si(state[0], state[1]);
+    const Vec2 qd = state.size() >= 4 ? to_si(state[2], state[3]) : Vec2::Zero();
+    std::optional<Vec2> qdd;
+    if (state.size() >= 6) qdd = to_si(state[4], state[5]);
+    report_dynamics(out, model, q, qd, qdd, tau, format_of(json));
+    return 0;
+}
+
+int command_presets(bool json, std::ostream& out) {
+    report_presets(out, format_of(json));
+    return 0;
+}
+
+int command_envelope(const RobotChoice& robot, const std::string& png, const std::string& csv, bool json, std::ostream& out) {
     // "-" is standard output: the data alone goes there, the report to the error stream.
     if (png == "-" && csv == "-") throw InputError("--csv", "only one of -o and --csv can be '-' (standard output)");
+    if (json && (png == "-" || csv == "-")) throw InputError("--json", "the JSON report goes to standard output: -o and --csv cannot be '-' with --json");
     // Targets are checked before anything is computed: a folder, a disk or a socket is refused.
     if (!csv.empty()) OutputTarget::of(csv);
     if (!png.empty()) OutputTarget::of(png);
     std::ostream& report = png == "-" || csv == "-" ? std::cerr : out;
     const RobotModel model = robot.model();
-    const EnvelopeGrid grid = compute_envelope(model, 401);
-    double area[4] = {0, 0, 0, 0};
-    for (unsigned char c : grid.cells) area[c] += grid.step * grid.step;
-    report << "robot " << model.parameters().name << ": reach " << fixed(model.inner_radius(), 6) << " .. "
-           << fixed(model.reach(), 6) << " m\n"
-           << "reachable area: both elbows " << fixed(area[3], 4) << " m^2, righty only " << fixed(area[1], 4)
-           << " m^2, lefty only " << fixed(area[2], 4) << " m^2 (grid " << grid.n << " x " << grid.n << ")\n";
+    const EnvelopeAreas areas = envelope_areas(compute_envelope(model, 401));
+    if (!json) report_envelope(report, model, areas, png, csv, ReportFormat::text);
     if (!csv.empty()) {
         CsvWriter w(csv, {"elbow", "edge", "q1", "q2", "x", "y"});
         for (const EnvelopeCurve& c : envelope_boundary(model))
             for (size_t k = 0; k < c.q.size(); ++k)
                 w.row({double(c.elbow + 1), double(c.edge + 1), c.q[k][0], c.q[k][1], c.points[k].x(), c.points[k].y()});
         w.commit();
-        report << "boundary curves: " << csv << "\n";
+        if (!json) report << "boundary curves: " << csv << "\n";
     }
     if (!png.empty()) {
         render_envelope_plot(model, png);
-        report << "plot: " << png << "\n";
+        if (!json) report << "plot: " << png << "\n";
     }
+    if (json) report_envelope(out, model, areas, png, csv, ReportFormat::json);
     return 0;
 }
 
@@ -152,20 +144,37 @@ int command_run(const std::string& file, const RunOptions& options, std::ostream
     return r.exit_code;
 }
 
-int command_check(const std::string& file, std::ostream& out, std::ostream& err) {
+int command_check(const std::string& file, bool json, std::ostream& out, std::ostream& err) {
     const Task task = load_task(file);
-    const RunResult r = check_task(task, out);
+    std::ostringstream quiet;
+    const RunResult r = check_task(task, json ? quiet : out);
+    if (json) write_check_json(out, task, r);
     if (r.exit_code != 0) err << "scarasim: failed: " << printable(r.error) << "\n";
-    else out << "ok: " << file << " is valid and its plan feasible\n";
+    else if (!json) out << "ok: " << file << " is valid and its plan feasible\n";
     return r.exit_code;
 }
 
-int command_compare(const std::string& a, const std::string& b, double rtol, double atol, std::ostream& out,
-                    std::ostream& err) {
-    if (!(rtol >= 0.0) || !(atol >= 0.0)) throw InputError("--rtol/--atol", "tolerances must be >= 0");
-    const CompareResult r = compare_csv(a, b, rtol, atol);
-    (r.equal ? out : err) << (r.equal ? "same: " : "different: ") << r.message << "\n";
-    return r.equal ? 0 : 1;
+int command_compare(const std::string& a, const std::string& b, const CompareOptions& options, bool json,
+                    std::ostream& out, std::ostream& err) {
+    std::error_code ec;
+    const bool dir_a = std::filesystem::is_directory(a, ec), dir_b = std::filesystem::is_directory(b, ec);
+    if (dir_a != dir_b)
+        throw InputError(dir_a ? b : a, "is not a folder while '" + (dir_a ? a : b) +
+                                            "' is: compare takes two CSV files or two folders");
+    bool equal = false;
+    if (dir_a) {
+        const FolderComparison c = compare_csv_folders(a, b, options);
+        equal = c.equal();
+        if (json) write_comparison_json(out, c);
+        else print_comparison(out, err, c);
+    } else {
+        const FileComparison c = compare_csv_files(a, b, options);
+        equal = c.equal();
+        if (json) write_comparison_json(out, c);
+        else print_comparison(out, err, c);
+    }
+    if (!equal && json) err << "scarasim: failed: the CSV files differ\n";
+    return equal ? 0 : 1;
 }
 
 // ---------------------------------------------------------------- arguments
@@ -225,18 +234,69 @@ long strict_integer(const std::string& what, const std::string& text, long lo, l
 // Joint angles beyond this are not joint angles (and q1 + q2 of two such overflows): fk refuses them.
 constexpr double kMaxAngleDeg = 1e6;
 
-Vec2 fk_angles(const std::vector<std::string>& args, bool radians) {
-    const char* names[2] = {"fk Q1", "fk Q2"};
+// Two joint angles of `command` (its arguments `first` and `first + 1`), named Q1, Q2 or `names`.
+Vec2 joint_angles(const std::vector<std::string>& args, bool radians, const std::string& command, size_t first = 0,
+                  const char* const* names = nullptr) {
+    static const char* const q_names[2] = {"Q1", "Q2"};
+    if (!names) names = q_names;
     Vec2 q;
     for (int k = 0; k < 2; ++k) {
         const std::string unit = radians ? "radians" : "degrees";
-        q[k] = strict_number(names[k], args[static_cast<size_t>(k)], "a number of " + unit + " (a finite decimal number such as -90 or 12.5)");
+        const std::string what = command + " " + names[k];
+        q[k] = strict_number(what, args[first + static_cast<size_t>(k)], "a number of " + unit + " (a finite decimal number such as -90 or 12.5)");
         const double deg = radians ? q[k] * 180.0 / M_PI : q[k];
         if (!(std::abs(deg) <= kMaxAngleDeg))
-            throw usage(std::string(names[k]) + ": " + format_number(q[k]) + " " + unit +
-                        " is not a plausible joint angle (|q| <= 1e6 deg)");
+            throw usage(what + ": " + format_number(q[k]) + " " + unit + " is not a plausible joint angle (|q| <= 1e6 deg)");
     }
     return q;
+}
+
+Vec2 fk_angles(const std::vector<std::string>& args, bool radians) { return joint_angles(args, radians, "fk"); }
+
+// dynamics Q1 Q2 [QD1 QD2 [QDD1 QDD2]]: 2, 4 or 6 numbers (deg, deg/s, deg/s^2 unless --rad).
+std::vector<double> dynamics_state(const std::vector<std::string>& args, bool radians) {
+    if (args.size() != 2 && args.size() != 4 && args.size() != 6)
+        throw usage("dynamics: expected Q1 Q2 [QD1 QD2 [QDD1 QDD2]] (2, 4 or 6 numbers), got " + std::to_string(args.size()));
+    static const char* const names[6] = {"Q1", "Q2", "QD1", "QD2", "QDD1", "QDD2"};
+    const char* units[3] = {radians ? "radians" : "degrees", radians ? "rad/s" : "deg/s", radians ? "rad/s^2" : "deg/s^2"};
+    std::vector<double> state;
+    for (size_t k = 0; k < args.size(); ++k) {
+        const std::string what = std::string("dynamics ") + names[k];
+        const double v = strict_number(what, args[k], std::string("a number of ") + units[k / 2] + " (a finite decimal number)");
+        const double deg = radians ? v * 180.0 / M_PI : v;
+        if (!(std::abs(deg) <= kMaxAngleDeg))
+            throw usage(what + ": " + format_number(v) + " " + units[k / 2] + " is not plausible (at most 1e6 deg, deg/s or deg/s^2)");
+        state.push_back(v);
+    }
+    return state;
+}
+
+// dynamics --tau T1 T2 [N m].
+Vec2 joint_torques(const std::vector<std::string>& args) {
+    Vec2 tau;
+    for (int k = 0; k < 2; ++k) {
+        const std::string what = std::string("dynamics --tau T") + std::to_string(k + 1);
+        tau[k] = strict_number(what, args[static_cast<size_t>(k)], "a torque in N m (a finite decimal number)");
+        if (!(std::abs(tau[k]) <= 1e12)) throw usage(what + ": " + format_number(tau[k]) + " N m is not plausible (|tau| <= 1e12 N m)");
+    }
+    return tau;
+}
+
+// compare --tol COLUMN=RTOL[,ATOL] (ATOL defaults to --atol).
+void parse_column_tolerance(const std::string& text, CompareOptions& options) {
+    const size_t eq = text.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 >= text.size())
+        throw usage("compare --tol: '" + text + "' is not COLUMN=RTOL[,ATOL] (for example q1=1e-6 or tau1=1e-6,1e-9)");
+    const std::string column = text.substr(0, eq), values = text.substr(eq + 1);
+    const size_t comma = values.find(',');
+    const char* expected = "a tolerance (a finite decimal number >= 0)";
+    Tolerance t;
+    t.rtol = strict_number("compare --tol " + column + " RTOL", values.substr(0, comma), expected);
+    t.atol = comma == std::string::npos ? options.tolerance.atol
+                                         : strict_number("compare --tol " + column + " ATOL", values.substr(comma + 1), expected);
+    if (t.rtol < 0.0 || t.atol < 0.0) throw usage("compare --tol " + column + ": tolerances must be >= 0, got '" + values + "'");
+    if (options.columns.count(column)) throw usage("compare --tol: column '" + column + "' is given twice");
+    options.columns[column] = t;
 }
 
 Vec2 ik_point(const std::vector<std::string>& args) {
@@ -262,7 +322,7 @@ void refuse_leftovers(const CLI::App& command) {
     const std::string& first = left.front();
     const std::string name = command.get_name();
     if (first.size() > 1 && first[0] == '-') {
-        if (name == "fk" || name == "ik")
+        if (name == "fk" || name == "ik" || name == "jacobian" || name == "dynamics")
             if (first.find_first_of("0123456789.") == 1 || first == "-inf" || first == "-nan")
                 throw usage(name + ": '" + first + "' is not a finite decimal number");
         const std::string option = first.substr(0, first.find('='));
@@ -285,7 +345,8 @@ void require_value(const CLI::App& command, const std::string& option, const std
                     "' (an option?); a file or folder whose name starts with '-' can be written ./" + value);
 }
 
-const std::vector<std::string> kCommands = {"run", "check", "fk", "ik", "envelope", "batch", "compare", "presets"};
+const std::vector<std::string> kCommands = {"run",   "check",   "fk",      "ik",      "jacobian",
+                                            "dynamics", "envelope", "batch", "compare", "presets"};
 
 // CLI11's own parse errors, worded for "scarasim: error: ...".
 std::string parse_error_message(const CLI::ParseError& e, const std::vector<std::string>& args) {
@@ -311,24 +372,81 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
     RobotChoice fk_robot;
     std::vector<std::string> fk_args;
-    bool fk_radians = false;
+    bool fk_radians = false, fk_json = false;
     auto* fk = app.add_subcommand("fk", "forward kinematics: tip and elbow position of joint angles");
     fk->add_option("Q1 Q2", fk_args, "joint angles (deg unless --rad; |q| <= 1e6 deg)")->expected(2)->required();
     fk->add_flag("--rad", fk_radians, "angles are in radians");
+    fk->add_flag("--json", fk_json, "write one JSON object (SI units, rad)");
     fk_robot.add_to(*fk);
     fk->callback([&] {
-        action = [&] { return command_fk(fk_robot, fk_angles(fk_args, fk_radians), fk_radians, out); };
+        action = [&] { return command_fk(fk_robot, fk_angles(fk_args, fk_radians), fk_radians, fk_json, out); };
     });
 
     RobotChoice ik_robot;
     std::vector<std::string> ik_args;
-    std::string ik_elbow = "both";
+    IkRequest ik_request;
     auto* ik = app.add_subcommand("ik", "inverse kinematics: joint angles of a tip position, both elbows");
     ik->add_option("X Y", ik_args, "tip position [m]")->expected(2)->required();
-    ik->add_option("--elbow", ik_elbow, "righty (theta2 >= 0), lefty (theta2 <= 0) or both")
+    ik->add_option("--elbow", ik_request.elbow, "righty (theta2 >= 0), lefty (theta2 <= 0) or both (closed form)")
         ->check(CLI::IsMember({"righty", "lefty", "both"}));
+    ik->add_option("--method", ik_request.method, "closed (the closed form, default) or numerical (damped least squares)")
+        ->check(CLI::IsMember({"closed", "numerical"}));
+    ik->add_option("--from", ik_request.from, "numerical: start pose Q1 Q2 (deg unless --rad; default the middle of the joint limits)")
+        ->expected(2);
+    ik->add_flag("--rad", ik_request.radians, "--from is in radians");
+    ik->add_flag("--trace", ik_request.trace, "numerical: print every iteration (q, tip error, step, damping)");
+    ik->add_flag("--json", ik_request.json, "write one JSON object (SI units, rad)");
     ik_robot.add_to(*ik);
-    ik->callback([&] { action = [&] { return command_ik(ik_robot, ik_point(ik_args), ik_elbow, out); }; });
+    ik->callback([&] {
+        action = [&] {
+            const bool numerical = ik_request.method == "numerical";
+            if (!numerical && (ik->count("--from") || ik_request.trace || ik_request.radians))
+                throw usage("ik: --from, --trace and --rad belong to --method numerical");
+            if (numerical && ik->count("--elbow"))
+                throw usage("ik: --elbow belongs to the closed form; --method numerical finds the solution its start leads to");
+            std::optional<Vec2> from;
+            if (ik->count("--from")) from = joint_angles(ik_request.from, ik_request.radians, "ik --from");
+            return command_ik(ik_robot, ik_point(ik_args), ik_request, from, out);
+        };
+    });
+
+    RobotChoice jac_robot;
+    std::vector<std::string> jac_args;
+    bool jac_radians = false, jac_json = false;
+    auto* jac = app.add_subcommand("jacobian", "the tip Jacobian at joint angles: det, manipulability, singular values, inverse");
+    jac->add_option("Q1 Q2", jac_args, "joint angles (deg unless --rad)")->expected(2)->required();
+    jac->add_flag("--rad", jac_radians, "angles are in radians");
+    jac->add_flag("--json", jac_json, "write one JSON object (SI units, rad)");
+    jac_robot.add_to(*jac);
+    jac->callback([&] {
+        action = [&] {
+            return command_jacobian(jac_robot, joint_angles(jac_args, jac_radians, "jacobian"), jac_radians, jac_json, out);
+        };
+    });
+
+    RobotChoice dyn_robot;
+    std::vector<std::string> dyn_args, dyn_tau;
+    bool dyn_radians = false, dyn_json = false;
+    auto* dyn = app.add_subcommand("dynamics", "M(q), b(q, qd), g(q), friction, energies; inverse or forward dynamics at a state");
+    dyn->add_option("Q1 Q2 [QD1 QD2 [QDD1 QDD2]]", dyn_args, "joint angles [deg], rates [deg/s], accelerations [deg/s^2] (rad with --rad)")
+        ->expected(2, 6)
+        ->required();
+    dyn->add_option("--tau", dyn_tau, "joint torques T1 T2 [N m]: print the forward dynamics qdd")->expected(2);
+    dyn->add_flag("--rad", dyn_radians, "angles in rad, rates in rad/s, rad/s^2");
+    dyn->add_flag("--json", dyn_json, "write one JSON object (SI units, rad)");
+    dyn_robot.add_to(*dyn);
+    dyn->callback([&] {
+        action = [&] {
+            const std::vector<double> state = dynamics_state(dyn_args, dyn_radians);
+            std::optional<Vec2> tau;
+            if (dyn->count("--tau")) {
+                if (state.size() == 6)
+                    throw usage("dynamics: give QDD1 QDD2 (inverse dynamics: tau) or --tau T1 T2 (forward dynamics: qdd), not both");
+                tau = joint_torques(dyn_tau);
+            }
+            return command_dynamics(dyn_robot, state, tau, dyn_radians, dyn_json, out);
+        };
+    });
 
     std::string run_file;
     RunOptions run_options;
@@ -347,20 +465,24 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     });
 
     std::string check_file;
+    bool check_json = false;
     auto* check = app.add_subcommand("check", "validate and plan a task, print the feasibility report; no simulation");
     check->add_option("TASK", check_file, "task file")->required();
-    check->callback([&] { action = [&] { return command_check(check_file, out, err); }; });
+    check->add_flag("--json", check_json, "write the report as one JSON object (SI units, rad)");
+    check->callback([&] { action = [&] { return command_check(check_file, check_json, out, err); }; });
 
     RobotChoice env_robot;
     std::string env_png, env_csv;
+    bool env_json = false;
     auto* envelope = app.add_subcommand("envelope", "the work envelope: reachable area per elbow, plot and boundary CSV");
     env_robot.add_to(*envelope);
     envelope->add_option("-o,--output", env_png, "PNG file (default envelope.png)");
     envelope->add_option("--csv", env_csv, "CSV of the boundary curves: elbow,edge,q1,q2,x,y");
+    envelope->add_flag("--json", env_json, "write the report as one JSON object (no PNG unless -o)");
     envelope->callback([&] {
         action = [&] {
-            if (env_png.empty() && env_csv.empty()) env_png = "envelope.png";
-            return command_envelope(env_robot, env_png, env_csv, out);
+            if (env_png.empty() && env_csv.empty() && !env_json) env_png = "envelope.png";
+            return command_envelope(env_robot, env_png, env_csv, env_json, out);
         };
     });
 
@@ -385,23 +507,32 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         };
     });
 
-    std::vector<std::string> compare_files;
+    std::vector<std::string> compare_files, compare_tols;
     std::string compare_rtol = "1e-9", compare_atol = "1e-12";
-    auto* compare = app.add_subcommand("compare", "compare two CSV files numerically (exit 1 when they differ)");
-    compare->add_option("A B", compare_files, "the two CSV files")->expected(2)->required();
+    bool compare_json = false;
+    auto* compare = app.add_subcommand("compare", "compare two CSV files, or every CSV of two folders (exit 1 when they differ)");
+    compare->add_option("A B", compare_files, "the two CSV files, or two folders")->expected(2)->required();
     compare->add_option("--rtol", compare_rtol, "relative tolerance (default 1e-9)");
     compare->add_option("--atol", compare_atol, "absolute tolerance (default 1e-12)");
+    compare->add_option("--tol", compare_tols, "COLUMN=RTOL[,ATOL]: that column's tolerances (repeatable)")->take_all()->expected(1);
+    compare->add_flag("--json", compare_json, "write the report as one JSON object");
     compare->callback([&] {
         action = [&] {
             const char* expected = "a tolerance (a finite decimal number >= 0)";
-            const double rtol = strict_number("compare --rtol", compare_rtol, expected);
-            const double atol = strict_number("compare --atol", compare_atol, expected);
-            return command_compare(compare_files[0], compare_files[1], rtol, atol, out, err);
+            CompareOptions options;
+            options.tolerance.rtol = strict_number("compare --rtol", compare_rtol, expected);
+            options.tolerance.atol = strict_number("compare --atol", compare_atol, expected);
+            if (!(options.tolerance.rtol >= 0.0) || !(options.tolerance.atol >= 0.0))
+                throw InputError("--rtol/--atol", "tolerances must be >= 0");
+            for (const std::string& t : compare_tols) parse_column_tolerance(t, options);
+            return command_compare(compare_files[0], compare_files[1], options, compare_json, out, err);
         };
     });
 
+    bool presets_json = false;
     auto* list = app.add_subcommand("presets", "list the robot presets and their parameters");
-    list->callback([&] { action = [&] { return command_presets(out); }; });
+    list->add_flag("--json", presets_json, "write one JSON object (SI units, rad)");
+    list->callback([&] { action = [&] { return command_presets(presets_json, out); }; });
 
     // Arguments: the command first (an unknown one gets a "did you mean"), numbers parsed strictly by
     // the commands themselves, option values checked, leftovers refused; every error "scarasim: error: ".
@@ -422,7 +553,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         }
         // "-.5" would read as an option to CLI11; it is the number -0.5 (the value stays the same).
         // "-inf" and "-nan" would read as options too: they are not numbers.
-        if (!args.empty() && (args[0] == "fk" || args[0] == "ik"))
+        if (!args.empty() && (args[0] == "fk" || args[0] == "ik" || args[0] == "jacobian" || args[0] == "dynamics"))
             for (std::string& a : args) {
                 if (a.size() > 2 && a[0] == '-' && a[1] == '.' && a[2] >= '0' && a[2] <= '9') a.insert(1, "0");
                 std::string lower;
@@ -455,11 +586,13 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         require_value(*batch, "--shard", shard);
         require_value(*envelope, "--output", env_png, true);
         require_value(*envelope, "--csv", env_csv, true);
-        for (auto [command, choice] : {std::pair{fk, &fk_robot}, {ik, &ik_robot}, {envelope, &env_robot}}) {
+        for (auto [command, choice] : {std::pair{fk, &fk_robot}, {ik, &ik_robot}, {jac, &jac_robot}, {dyn, &dyn_robot},
+                                       {envelope, &env_robot}}) {
             require_value(*command, "--robot", choice->preset);
             require_value(*command, "--task", choice->task);
         }
-        require_value(*ik, "--elbow", ik_elbow);
+        require_value(*ik, "--elbow", ik_request.elbow);
+        require_value(*ik, "--method", ik_request.method);
     } catch (const InputError& e) {
         err << "scarasim: error: " << printable(e.what()) << "\n";
         return 2;

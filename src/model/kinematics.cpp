@@ -154,6 +154,7 @@ Descent descend(const RobotModel& model, const Vec2& p, const Vec2& start, const
     const Vec2 lo = model.q_min(), hi = model.q_max();
     Descent d{start, (p - tip_position(model, start)).norm(), options.damping, 0};
     int stalled = 0;  // iterations in a row that reduced the error by less than 0.1 %
+    if (options.trace) options.trace->push_back({start_index, iterations_before, start, d.error, Vec2::Zero(), d.lambda, true, true});
     while (d.error > options.tolerance && d.iterations < options.max_iterations) {
         ++d.iterations;
         const Mat2 j = jacobian(model, d.q);
@@ -170,12 +171,16 @@ Descent descend(const RobotModel& model, const Vec2& p, const Vec2& start, const
             step[k] = 0.0;
             step[other] = j.col(other).dot(e) / (j.col(other).squaredNorm() + lambda2);
         }
+        // Trust region: a step longer than max_step is shortened to it (the linearisation holds only
+        // near q; a long step lands on a limit far from any solution).
+        const double length = step.norm();
+        if (length > options.max_step) step *= options.max_step / length;
         const Vec2 candidate = (d.q + step).cwiseMax(lo).cwiseMin(hi);
         const double error = (p - tip_position(model, candidate)).norm();
         const bool accepted = error < d.error;
         if (options.trace)
             options.trace->push_back({start_index, iterations_before + d.iterations, accepted ? candidate : d.q,
-                                      accepted ? error : d.error, candidate - d.q, d.lambda, accepted});
+                                      accepted ? error : d.error, candidate - d.q, d.lambda, accepted, false});
         if (accepted) {
             // A descent that no longer moves is at a constrained minimum: stop (a restart follows).
             stalled = (error > d.error * 0.999) ? stalled + 1 : 0;
@@ -230,7 +235,12 @@ NumericalIkResult inverse_kinematics_numerical(const RobotModel& model, const Ve
     r.iterations = best.iterations;
     if (best.error > options.tolerance && options.restarts) {
         int count = 0;
-        const std::array<Vec2, kRestartSeeds> seeds = restart_seeds(model, p, seed, count);
+        std::array<Vec2, kRestartSeeds> seeds = restart_seeds(model, p, seed, count);
+        // The other elbow first: a descent stalls against a limit when its own elbow's solution is
+        // beyond it.
+        const bool righty = best.q[1] >= 0.5 * (lo[1] + hi[1]);
+        std::stable_partition(seeds.begin(), seeds.begin() + count,
+                              [&](const Vec2& s) { return (s[1] >= 0.5 * (lo[1] + hi[1])) != righty; });
         for (int k = 0; k < count && best.error > options.tolerance; ++k) {
             ++r.restarts;
             const Descent d = descend(model, p, seeds[static_cast<size_t>(k)], options, r.restarts, r.iterations);

@@ -60,6 +60,9 @@ void print_simulation_report(std::ostream& log, const Controller& controller, co
 /// "plan infeasible: <the first violation, placed in the file> (and N more)".
 std::string infeasible_message(const Task& task, const PlanReport& report);
 
+/// The unit of a column of plan.csv or sim.csv ("rad/s", "N m", "1" for a flag); "" for another name.
+std::string csv_column_unit(const std::string& column);
+
 /// `v` with `digits` significant digits, as the report prints figures.
 std::string fmt(double v, int digits = 4);
 

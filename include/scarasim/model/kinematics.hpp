@@ -70,18 +70,20 @@ std::array<IkSolution, 2> inverse_kinematics(const RobotModel& model, const Vec2
 /// One iteration of the numerical IK, for a trace (`NumericalIkOptions::trace`).
 struct NumericalIkIteration {
     int start = 0;              ///< 0: from the seed; k: the k-th restart
-    int iteration = 0;          ///< 1-based, counted over all starts
+    int iteration = 0;          ///< 1-based, counted over all starts (a start: the count before it)
     Vec2 q = Vec2::Zero();      ///< joint angles after the iteration [rad]
     double error = 0.0;         ///< |p - FK(q)| after it [m]
     Vec2 step = Vec2::Zero();   ///< the step tried, after the joint limits [rad]
     double damping = 0.0;       ///< lambda the step was computed with [m]
     bool accepted = false;      ///< the step reduced the error (else q stays and lambda grows)
+    bool is_start = false;      ///< the start pose of a descent itself (no step; `iteration` as before it)
 };
 
 struct NumericalIkOptions {
     int max_iterations = 100;    ///< per start (the seed and each restart)
     double tolerance = 1.0e-13;  ///< tip position error to stop at [m]
     double damping = 1.0e-3;     ///< Levenberg–Marquardt lambda at each start [m]
+    double max_step = 1.0;       ///< longest step |dq| of one iteration [rad] (a trust region)
     bool restarts = true;        ///< restart from the fixed seeds when a start stops short
     /// When set, every iteration is appended here (the only allocation; none without a trace).
     std::vector<NumericalIkIteration>* trace = nullptr;
