@@ -139,7 +139,7 @@ inline ::testing::AssertionResult is_summary(const Json& s) {
         const Json& m = s.at("simulation");
         for (const char* key : {"controller", "method", "rtol", "atol", "duration", "simulated_until", "rows", "steps",
                                 "rhs_evaluations", "jacobian_evaluations", "error_test_failures", "max_e_xy",
-                                "max_joint_error", "energy_drift", "torque_saturated", "wall_time"})
+                                "max_joint_error", "energy_drift", "torque_saturated"})
             if (!m.contains(key)) return fail(std::string("simulation without '") + key + "'");
         for (const char* key : {"rows", "steps", "rhs_evaluations", "jacobian_evaluations", "error_test_failures"})
             if (!m.at(key).is_number_integer() || m.at(key).get<long>() < 0)
@@ -150,6 +150,21 @@ inline ::testing::AssertionResult is_summary(const Json& s) {
         if (!m.at("max_joint_error").is_null() && !is_number_array(m.at("max_joint_error"), 2)) return fail("max_joint_error");
         if (!m.at("energy_drift").is_null() && !is_finite_number(m.at("energy_drift"))) return fail("energy_drift");
         if (!m.at("torque_saturated").is_boolean()) return fail("torque_saturated must be a boolean");
+    }
+    // The one part that differs between runs (wall time), and the CSV files' columns with their units.
+    if (!s.contains("timing") || !s.at("timing").is_object() || !s.at("timing").contains("simulation_wall_time"))
+        return fail("no timing.simulation_wall_time");
+    if (s.contains("simulation") != s.at("timing").at("simulation_wall_time").is_number())
+        return fail("timing.simulation_wall_time must be a number exactly when there is a simulation");
+    if (s.contains("simulation") && s.contains("columns") && !s.at("columns").contains("sim.csv"))
+        return fail("columns without sim.csv");
+    if (s.contains("columns")) {
+        if (!s.at("columns").is_object()) return fail("columns must be an object");
+        for (auto it = s.at("columns").begin(); it != s.at("columns").end(); ++it)
+            for (const Json& c : it.value())
+                if (!c.is_object() || !c.contains("name") || !c.contains("unit") || !c.at("name").is_string() ||
+                    !c.at("unit").is_string() || c.at("unit").get<std::string>().empty())
+                    return fail("columns." + it.key() + " holds " + c.dump() + ", not {name, unit}");
     }
     const Json& plots = s.at("plots");
     if (!plots.is_object() || !plots.contains("status")) return fail("plots without a status");

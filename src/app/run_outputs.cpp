@@ -209,6 +209,8 @@ void write_unreadable_summary(const std::string& path, const std::string& task_f
         .value("exit_code", result.exit_code)
         .value("error", result.error);
     write_plots(j, result.plots);
+    j.begin_object("columns").end_object();
+    j.begin_object("timing").null("simulation_wall_time").end_object();
     j.end_object();
     file.commit();
 }

@@ -158,11 +158,8 @@ int command_compare(const std::string& a, const std::string& b, const CompareOpt
                     std::ostream& out, std::ostream& err) {
     std::error_code ec;
     const bool dir_a = std::filesystem::is_directory(a, ec), dir_b = std::filesystem::is_directory(b, ec);
-    if (dir_a != dir_b)
-        throw InputError(dir_a ? b : a, "is not a folder while '" + (dir_a ? a : b) +
-                                            "' is: compare takes two CSV files or two folders");
     bool equal = false;
-    if (dir_a) {
+    if (dir_a && dir_b) {  // else two files (a folder among them is refused by the CSV reader)
         const FolderComparison c = compare_csv_folders(a, b, options);
         equal = c.equal();
         if (json) write_comparison_json(out, c);
