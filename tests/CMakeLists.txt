@@ -24,6 +24,8 @@ add_executable(scarasim_tests
   test_batch.cpp
   test_control.cpp
   test_fuzz_corpus.cpp
+  test_analysis.cpp
+  test_analysis_cli.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json scarasim_warnings)
 target_link_libraries(scarasim_tests PRIVATE ${SCARASIM_SUNDIALS})  # test_sundials_parts.cpp: SUNDIALS' headers
