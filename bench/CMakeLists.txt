@@ -13,3 +13,7 @@ if(orocos_kdl_FOUND)
 else()
   message(STATUS "Orocos KDL not found: bench_kdl is not built (apt-get install liborocos-kdl-dev)")
 endif()
+
+# Failure rate of the numerical IK over random starts and targets (README "Analysis commands").
+add_executable(numerical_ik_sweep numerical_ik_sweep.cpp)
+target_link_libraries(numerical_ik_sweep PRIVATE scarasim::scarasim scarasim_warnings)
