@@ -18,7 +18,7 @@ echo "/bin/true: median $floor ms; scarasim --version: median $startup ms"
 echo "== free swing, 10 s at rtol 1e-10, 1001 rows (configs/free_swing.yaml), whole process, no plots"
 swing=$(median_ms 41 "$bin" run "$root/configs/free_swing.yaml" --no-plots -q -o "$work/swing")
 "$bin" run "$root/configs/free_swing.yaml" --no-plots -q -o "$work/swing"
-grep -E '"(steps|rhs_evaluations|energy_drift|wall_time)"' "$work/swing/summary.json" | tr -d ' ,'
+grep -E '"(steps|rhs_evaluations|energy_drift|simulation_wall_time)"' "$work/swing/summary.json" | tr -d ' ,'
 echo "scarasim run --no-plots: median $swing ms ($(awk -v a="$swing" -v b="$floor" 'BEGIN {printf "%.1f", a/b}')x /bin/true)"
 if /usr/bin/python3 -c 'import scipy' 2>/dev/null; then
   py_process=$(median_ms 5 /usr/bin/python3 "$root/bench/free_swing_scipy.py" --repeats 1)
