@@ -155,29 +155,26 @@ TEST(InverseKinematics, NumericalAgreesWithClosedForm) {
     }
 }
 
-TEST(InverseKinematics, NumericalFromAnySeedFindsAClosedFormSolutionOrAConstrainedMinimum) {
+TEST(InverseKinematics, NumericalFromAnySeedFindsAnInLimitClosedFormSolution) {
     const RobotModel model(test::preset_parameters());
     test::Sampler sampler(78);
-    int converged = 0;
     const int n = 3000;
+    int restarted = 0;
     for (int i = 0; i < n; ++i) {
+        // Targets of in-limit joint angles: each has an in-limit solution, which the descent must reach
+        // (with restarts where it stalls at a limit: before they existed 571 of these 3000 stopped there).
         const Vec2 p = tip_position(model, Vec2(sampler.uniform(-2.4, 2.4), sampler.uniform(-2.6, 2.6)));
         const Vec2 seed(sampler.uniform(-2.4, 2.4), sampler.uniform(-2.6, 2.6));
         const NumericalIkResult numeric = inverse_kinematics_numerical(model, p, seed);
         ASSERT_TRUE(within_joint_limits(model, numeric.q));
-        if (!numeric.converged) {
-            // The only way to stop short: a local minimum of the error against a joint limit.
-            const bool at_limit = (numeric.q.array() <= model.q_min().array()).any() ||
-                                  (numeric.q.array() >= model.q_max().array()).any();
-            ASSERT_TRUE(at_limit) << "p = " << p.transpose() << " seed = " << seed.transpose();
-            continue;
-        }
-        ++converged;
+        ASSERT_TRUE(numeric.converged) << "p = " << p.transpose() << " seed = " << seed.transpose();
+        restarted += numeric.restarts > 0;
         double nearest = INFINITY;
-        for (const IkSolution& s : inverse_kinematics(model, p)) nearest = std::min(nearest, (s.q - numeric.q).norm());
+        for (const IkSolution& s : inverse_kinematics(model, p))
+            if (s.ok()) nearest = std::min(nearest, (s.q - numeric.q).norm());
         ASSERT_LT(nearest, 1e-6) << "p = " << p.transpose() << " seed = " << seed.transpose();
     }
-    EXPECT_GT(converged, n * 3 / 4);  // measured: 2429 of 3000 with this seed
+    EXPECT_GT(restarted, n / 10);  // the case this is about occurs
 }
 
 TEST(InverseKinematics, NumericalStaysInsideJointLimits) {

@@ -382,7 +382,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     RobotChoice ik_robot;
     std::vector<std::string> ik_args;
     IkRequest ik_request;
-    auto* ik = app.add_subcommand("ik", "inverse kinematics: joint angles of a tip position, both elbows");
+    auto* ik = app.add_subcommand("ik", "inverse kinematics: joint angles of a tip position (closed form, both elbows, or numerical)");
     ik->add_option("X Y", ik_args, "tip position [m]")->expected(2)->required();
     ik->add_option("--elbow", ik_request.elbow, "righty (theta2 >= 0), lefty (theta2 <= 0) or both (closed form)")
         ->check(CLI::IsMember({"righty", "lefty", "both"}));
@@ -427,8 +427,9 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     auto* dyn = app.add_subcommand("dynamics", "M(q), b(q, qd), g(q), friction, energies; inverse or forward dynamics at a state");
     dyn->add_option("Q1 Q2 [QD1 QD2 [QDD1 QDD2]]", dyn_args, "joint angles [deg], rates [deg/s], accelerations [deg/s^2] (rad with --rad)")
         ->expected(2, 6)
+        ->type_name("NUMBER")
         ->required();
-    dyn->add_option("--tau", dyn_tau, "joint torques T1 T2 [N m]: print the forward dynamics qdd")->expected(2);
+    dyn->add_option("--tau", dyn_tau, "joint torques T1 T2 [N m]: print the forward dynamics qdd")->expected(2)->type_name("NUMBER");
     dyn->add_flag("--rad", dyn_radians, "angles in rad, rates in rad/s, rad/s^2");
     dyn->add_flag("--json", dyn_json, "write one JSON object (SI units, rad)");
     dyn_robot.add_to(*dyn);

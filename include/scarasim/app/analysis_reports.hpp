@@ -21,8 +21,7 @@ enum class ReportFormat { text, json };
 /// The robot's parameters as a JSON object under `key` (summary.json's "robot").
 void write_robot_json(JsonWriter& j, const RobotParameters& p, const std::string& key = "robot");
 
-/// fk: tip and elbow [m], det J [m^2], whether q is within the joint limits. `radians`: how the user
-/// gave q (the text shows it that way first).
+/// fk: tip and elbow [m], det J [m^2], whether q [rad] is within the joint limits.
 void report_fk(std::ostream& out, const RobotModel& model, const Vec2& q, ReportFormat format);
 
 /// ik by the closed form: both elbows (or the one asked), status and detail. Returns whether one is ok.
