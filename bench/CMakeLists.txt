@@ -14,6 +14,9 @@ else()
   message(STATUS "Orocos KDL not found: bench_kdl is not built (apt-get install liborocos-kdl-dev)")
 endif()
 
-# Failure rate of the numerical IK over random starts and targets (README "Analysis commands").
-add_executable(numerical_ik_sweep numerical_ik_sweep.cpp)
-target_link_libraries(numerical_ik_sweep PRIVATE scarasim::scarasim scarasim_warnings)
+# Failure rate of the numerical IK over random starts and targets (README "Analysis commands"). (Guarded:
+# bench/ab.sh builds an older revision with this file, where the program may not exist yet.)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/numerical_ik_sweep.cpp)
+  add_executable(numerical_ik_sweep numerical_ik_sweep.cpp)
+  target_link_libraries(numerical_ik_sweep PRIVATE scarasim::scarasim scarasim_warnings)
+endif()
