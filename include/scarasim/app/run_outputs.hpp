@@ -3,6 +3,7 @@
 // (io/output_files); each throws OutputError when the file cannot be written.
 #pragma once
 
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -40,6 +41,11 @@ private:
     CsvWriter csv_;
 };
 
+/// The "plan" object of summary.json and `check --json`: the figures (null when the plan is infeasible),
+/// the blended junctions, `feasible`, and the violations, each an object whose keys `violation` writes.
+void write_plan_json(JsonWriter& j, const Task& task, const PlanReport& report,
+                     const std::function<void(JsonWriter&, const Violation&)>& violation);
+
 /// summary.json of a run (README "summary.json"); `setup` is null when nothing was simulated.
 void write_summary(const std::string& path, const Task& task, const RunResult& result, const SimulationSetup* setup);
 
@@ -59,6 +65,9 @@ void print_simulation_report(std::ostream& log, const Controller& controller, co
 
 /// "plan infeasible: <the first violation, placed in the file> (and N more)".
 std::string infeasible_message(const Task& task, const PlanReport& report);
+
+/// The unit of a column of plan.csv or sim.csv ("rad/s", "N m", "1" for a flag); "" for another name.
+std::string csv_column_unit(const std::string& column);
 
 /// `v` with `digits` significant digits, as the report prints figures.
 std::string fmt(double v, int digits = 4);
