@@ -130,7 +130,10 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
                                           : 0.0;
         require_rows(task, "the plan", plan_rows, kPlanRowBytes);
         if (planned.report.feasible()) require_rows(task, "the simulation", sim_rows, kSimRowBytes);
-        if (plots_on) recorder.emplace(static_cast<size_t>(plan_rows), static_cast<size_t>(sim_rows));
+        plot.animation = AnimationTiming::of(task.simulate.duration.value_or(planned.trajectory ? planned.trajectory->duration() : 0.0),
+                                             options.animate_speed);
+        if (plots_on)
+            recorder.emplace(static_cast<size_t>(plan_rows), static_cast<size_t>(sim_rows), plot.animation.frames);
         if (planned.trajectory) {
             result.plan = planned.report;
             plot.trajectory = &*planned.trajectory;
@@ -181,6 +184,8 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
     } else {
         try {
             plot.animate = options.animate;
+            plot.velocity_ellipses = options.velocity_ellipses;
+            plot.torque_free = setup && setup->controller.kind() == ControllerKind::none;
             if (recorder) plot.data = &recorder->data();
             result.plots = {"ok", "", render_run_plots(plot, result.output_dir)};
         } catch (const GnuplotError& e) {  // no gnuplot, or one that fails: the CSVs stand

@@ -81,8 +81,9 @@ int command_fk(const RobotChoice& robot, const Vec2& angles, bool radians, std::
 int command_ik(const RobotChoice& robot, const Vec2& point, const std::string& elbow, std::ostream& out) {
     if (!point.allFinite()) throw InputError("ik", "point coordinates must be finite numbers");
     const RobotModel model = robot.model();
+    const ReachRadii radii = reach_radii(model);
     out << "robot   " << model.parameters().name << "   point " << pair(point) << " m   reach "
-        << fixed(model.inner_radius()) << " .. " << fixed(model.reach()) << " m\n";
+        << fixed(radii.inner) << " .. " << fixed(radii.outer) << " m\n";
     bool any_ok = false;
     for (const IkSolution& s : inverse_kinematics(model, point)) {
         if (elbow != "both" && elbow != to_string(s.elbow)) continue;
@@ -116,7 +117,8 @@ int command_presets(std::ostream& out) {
     return 0;
 }
 
-int command_envelope(const RobotChoice& robot, const std::string& png, const std::string& csv, std::ostream& out) {
+int command_envelope(const RobotChoice& robot, const std::string& png, const std::string& csv, bool manipulability,
+                     std::ostream& out) {
     // "-" is standard output: the data alone goes there, the report to the error stream.
     if (png == "-" && csv == "-") throw InputError("--csv", "only one of -o and --csv can be '-' (standard output)");
     // Targets are checked before anything is computed: a folder, a disk or a socket is refused.
@@ -127,8 +129,9 @@ int command_envelope(const RobotChoice& robot, const std::string& png, const std
     const EnvelopeGrid grid = compute_envelope(model, 401);
     double area[4] = {0, 0, 0, 0};
     for (unsigned char c : grid.cells) area[c] += grid.step * grid.step;
-    report << "robot " << model.parameters().name << ": reach " << fixed(model.inner_radius(), 6) << " .. "
-           << fixed(model.reach(), 6) << " m\n"
+    const ReachRadii radii = reach_radii(model);
+    report << "robot " << model.parameters().name << ": reach " << fixed(radii.inner, 6) << " .. "
+           << fixed(radii.outer, 6) << " m\n"
            << "reachable area: both elbows " << fixed(area[3], 4) << " m^2, righty only " << fixed(area[1], 4)
            << " m^2, lefty only " << fixed(area[2], 4) << " m^2 (grid " << grid.n << " x " << grid.n << ")\n";
     if (!csv.empty()) {
@@ -139,8 +142,12 @@ int command_envelope(const RobotChoice& robot, const std::string& png, const std
         w.commit();
         report << "boundary curves: " << csv << "\n";
     }
+    if (manipulability)
+        report << "manipulability: |det J| = L1 L2 |sin q2| from 0 (stretched, folded) to " << fixed(model.l1() * model.l2(), 6)
+               << " m^2 at q2 = +-90 deg\n";
     if (!png.empty()) {
-        render_envelope_plot(model, png);
+        if (manipulability) render_manipulability_plot(model, png);
+        else render_envelope_plot(model, png);
         report << "plot: " << png << "\n";
     }
     return 0;
@@ -337,11 +344,24 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     run->add_option("TASK", run_file, "task file (.yaml, .yml or .ini)")->required();
     run->add_option("-o,--output", run_options.output_dir, "output folder (default: output.dir, else out/<task name>)");
     run->add_flag("--no-plots", run_no_plots, "write no PNGs");
-    run->add_flag("--animate", run_options.animate, "also write arm.gif, an animation of the arm");
+    run->add_flag("--animate", run_options.animate, "also write arm.gif, an animation of the arm in real time");
+    std::string animate_speed;
+    run->add_option("--animate-speed", animate_speed,
+                    "arm.gif plays at this many times real time (> 0, at most 1000; implies --animate)");
+    run->add_flag("--velocity-ellipses", run_options.velocity_ellipses,
+                  "arm.png also draws the tip velocity ellipses J diag(qd_max) u, |u| = 1, at the poses it shows");
     run->add_flag("-q,--quiet", run_options.quiet, "print nothing but errors");
     run->callback([&] {
         action = [&] {
             run_options.plots = !run_no_plots;
+            if (run->count("--animate-speed")) {
+                run_options.animate_speed =
+                    strict_number("run --animate-speed", animate_speed, "a speed factor (a decimal number > 0, at most 1000)");
+                if (!(run_options.animate_speed > 0.0) || run_options.animate_speed > 1000.0)
+                    throw usage("run --animate-speed: '" + animate_speed +
+                                "' is not a speed factor; expected a decimal number > 0, at most 1000");
+                run_options.animate = true;
+            }
             return command_run(run_file, run_options, out, err);
         };
     });
@@ -353,14 +373,18 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
     RobotChoice env_robot;
     std::string env_png, env_csv;
+    bool env_manipulability = false;
     auto* envelope = app.add_subcommand("envelope", "the work envelope: reachable area per elbow, plot and boundary CSV");
     env_robot.add_to(*envelope);
     envelope->add_option("-o,--output", env_png, "PNG file (default envelope.png)");
     envelope->add_option("--csv", env_csv, "CSV of the boundary curves: elbow,edge,q1,q2,x,y");
+    envelope->add_flag("--manipulability", env_manipulability,
+                       "the PNG shows |det J| over the reachable area, per elbow (default manipulability.png)");
     envelope->callback([&] {
         action = [&] {
-            if (env_png.empty() && env_csv.empty()) env_png = "envelope.png";
-            return command_envelope(env_robot, env_png, env_csv, out);
+            if (env_png.empty() && (env_csv.empty() || env_manipulability))
+                env_png = env_manipulability ? "manipulability.png" : "envelope.png";
+            return command_envelope(env_robot, env_png, env_csv, env_manipulability, out);
         };
     });
 

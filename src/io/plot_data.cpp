@@ -1,6 +1,7 @@
 #include "scarasim/io/plot_data.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "scarasim/model/kinematics.hpp"
 
@@ -71,17 +72,31 @@ const std::vector<typename RowDecimator<N>::Row>& RowDecimator<N>::rows() {
     return kept_;
 }
 
-template class RowDecimator<9>;
-template class RowDecimator<12>;
+template class RowDecimator<plan_col::count>;
+template class RowDecimator<sim_col::count>;
 
-PlotRecorder::PlotRecorder(std::size_t plan_rows, std::size_t sim_rows)
-    : plan_(plan_rows, kMaxPlotRows), sim_(sim_rows, kMaxPlotRows), plan_rows_(plan_rows), sim_rows_(sim_rows) {}
+AnimationTiming AnimationTiming::of(double duration, double speed) {
+    AnimationTiming a;
+    a.speed = speed > 0.0 && std::isfinite(speed) ? speed : 1.0;
+    const double shown = std::max(0.0, duration) / a.speed * 100.0;  // [1/100 s] the animation lasts
+    a.delay_cs = std::max(4, static_cast<int>(std::ceil(shown / static_cast<double>(kMaxFrames - 1) - 1e-9)));
+    a.frames = static_cast<std::size_t>(std::llround(shown / a.delay_cs)) + 1;
+    a.frames = std::min(std::max<std::size_t>(a.frames, 2), kMaxFrames);
+    return a;
+}
+
+PlotRecorder::PlotRecorder(std::size_t plan_rows, std::size_t sim_rows, std::size_t frames)
+    : plan_(plan_rows, kMaxPlotRows),
+      sim_(sim_rows, kMaxPlotRows),
+      plan_rows_(plan_rows),
+      sim_rows_(sim_rows),
+      frame_count_(std::max<std::size_t>(frames, 2)) {}
 
 void PlotRecorder::plan_row(const PlanRow& r) {
     const TrajectorySample& p = r.sample;
     if (p.solvable)
-        plan_.add({p.t, rad_to_deg(p.q[0]), rad_to_deg(p.q[1]), rad_to_deg(p.qd[0]), rad_to_deg(p.qd[1]), r.tau[0], r.tau[1],
-                   p.x.x(), p.x.y()});
+        plan_.add({p.t, rad_to_deg(p.q[0]), rad_to_deg(p.q[1]), rad_to_deg(p.qd[0]), rad_to_deg(p.qd[1]),
+                   rad_to_deg(p.qdd[0]), rad_to_deg(p.qdd[1]), r.tau[0], r.tau[1], p.x.x(), p.x.y(), p.xd.norm()});
     // The points it cannot reach, spread over the plan (a long infeasible plan has millions).
     const std::size_t stride = std::max<std::size_t>(1, plan_rows_ / kMaxMarks);
     if (!p.reachable && unreachable_seen_++ % stride == 0 && data_.unreachable.size() < 2 * kMaxMarks)
@@ -90,17 +105,17 @@ void PlotRecorder::plan_row(const PlanRow& r) {
 }
 
 void PlotRecorder::sim_row(const SimRow& r) {
-    sim_.add({r.t, rad_to_deg(r.q[0]), rad_to_deg(r.q[1]), rad_to_deg(r.qd[0]), rad_to_deg(r.qd[1]), r.tau[0], r.tau[1],
-              r.x.x(), r.x.y(), r.e_xy * 1e3, rad_to_deg(r.q[0] - r.q_ref[0]), rad_to_deg(r.q[1] - r.q_ref[1])});
-    // Poses and frames at evenly spaced rows of the expected run (row (rows - 1) i / (count - 1)).
+    sim_.add({r.t, rad_to_deg(r.q[0]), rad_to_deg(r.q[1]), rad_to_deg(r.qd[0]), rad_to_deg(r.qd[1]), rad_to_deg(r.qdd[0]),
+              rad_to_deg(r.qdd[1]), r.tau[0], r.tau[1], r.x.x(), r.x.y(), r.xd.norm(), r.e_xy * 1e3,
+              rad_to_deg(r.q[0] - r.q_ref[0]), rad_to_deg(r.q[1] - r.q_ref[1]), r.energy});
+    // Frames at evenly spaced rows of the expected run (row (rows - 1) i / (count - 1)).
     const std::size_t last = std::max<std::size_t>(1, sim_rows_ - 1);
     auto due = [&](std::size_t& i, std::size_t count) {
         bool any = false;
         while (i < count && last * i / (count - 1) == sim_seen_) ++i, any = true;
         return any;
     };
-    if (due(next_pose_, kPoses)) data_.sim_poses.push_back(r.q);
-    if (due(next_frame_, kFrames)) data_.frames.emplace_back(r.t, r.q);
+    if (due(next_frame_, frame_count_)) data_.frames.emplace_back(r.t, r.q);
     last_q_ = r.q;
     last_t_ = r.t;
     ++sim_seen_;
@@ -109,10 +124,8 @@ void PlotRecorder::sim_row(const SimRow& r) {
 const PlotData& PlotRecorder::data() {
     data_.plan = plan_.rows();
     data_.sim = sim_.rows();
-    if (sim_seen_ > 0 && sim_seen_ < sim_rows_) {  // stopped early: its last row ends the poses and frames
-        data_.sim_poses.push_back(last_q_);
-        data_.frames.emplace_back(last_t_, last_q_);
-    }
+    if (sim_seen_ > 0 && sim_seen_ < sim_rows_ && (data_.frames.empty() || data_.frames.back().first < last_t_))
+        data_.frames.emplace_back(last_t_, last_q_);  // stopped early: its last row ends the frames
     return data_;
 }
 

@@ -23,6 +23,7 @@
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/model/kinematics.hpp"
+#include "scarasim/model/presets.hpp"
 #include "scarasim/model/workspace.hpp"
 
 namespace scarasim {
@@ -30,10 +31,6 @@ namespace scarasim {
 namespace {
 
 namespace fs = std::filesystem;
-
-constexpr const char* kEnvelopePalette =
-    "set palette defined (0 '#ffffff', 1 '#c6dbef', 2 '#fdd0a2', 3 '#c7e9c0')\n"
-    "set palette maxcolors 4\nset cbrange [-0.5:3.5]\nunset colorbox\n";
 
 std::string gp_quote(const std::string& s) {  // gnuplot single-quoted string
     std::string out = "'";
@@ -54,48 +51,112 @@ std::ostream& operator<<(std::ostream& os, Num n) {
 }
 
 
-void envelope_data(std::ostream& s, const RobotModel& model) {
-    const EnvelopeGrid grid = compute_envelope(model);
-    s << "$envelope << EOD\n";
-    for (int iy = 0; iy < grid.n; ++iy) {
-        for (int ix = 0; ix < grid.n; ++ix)
-            s << Num{grid.x0 + ix * grid.step} << ' ' << Num{grid.y0 + iy * grid.step} << ' ' << int(grid.at(ix, iy)) << '\n';
+// Colours every plot and the animation share.
+constexpr const char* kBothFill = "#c7e9c0";
+constexpr const char* kRightyFill = "#c6dbef";
+constexpr const char* kLeftyFill = "#fdd0a2";
+constexpr const char* kRightyLine = "#2171b5";
+constexpr const char* kLeftyLine = "#d94801";
+constexpr const char* kJoint1 = "#cb181d";
+constexpr const char* kJoint2 = "#08519c";
+constexpr const char* kJoint1Plan = "#fc9272";
+constexpr const char* kJoint2Plan = "#6baed6";
+constexpr const char* kFailure = "#e31a1c";
+constexpr const char* kArm = "#404040";
+
+// Time plots: the plot area between fixed margins, the legend to its right, outside the data.
+constexpr const char* kTimeLayout =
+    "set lmargin at screen 0.08\nset rmargin at screen 0.70\nset key outside right top vertical Left reverse box opaque\n"
+    "set offsets 0, 0, graph 0.06, graph 0.06\n";
+
+// A region's polygons as a gnuplot data block, one polygon a block of lines: its outer ring, then each
+// hole joined to it by a slit (out to the hole, around it, back), so that one fill of the ring leaves
+// the holes empty (the hole runs the other way round).
+void region_block(std::ostream& s, const char* name, const PlanarRegion& region) {
+    s << name << " << EOD\n";
+    for (const PlanarPolygon& p : region) {
+        if (p.outer.empty()) continue;
+        for (const Vec2& v : p.outer) s << Num{v.x()} << ' ' << Num{v.y()} << '\n';
+        for (const auto& hole : p.holes) {
+            for (const Vec2& v : hole) s << Num{v.x()} << ' ' << Num{v.y()} << '\n';
+            s << Num{p.outer.front().x()} << ' ' << Num{p.outer.front().y()} << '\n';
+        }
         s << '\n';
     }
+    if (region.empty()) s << "NaN NaN\n";
     s << "EOD\n";
-    for (int elbow = 0; elbow < 2; ++elbow) {
-        s << (elbow == 0 ? "$bound_righty" : "$bound_lefty") << " << EOD\n";
-        for (const EnvelopeCurve& c : envelope_boundary(model)) {
-            if (c.elbow != elbow) continue;
-            for (const Vec2& p : c.points) s << Num{p.x()} << ' ' << Num{p.y()} << '\n';
-            s << "\n";
-        }
-        s << "EOD\n";
-    }
 }
 
-// Plot clauses that draw the envelope (image, boundaries, legend keys).
-std::string envelope_layers(bool legend) {
-    std::string out = "$envelope using 1:2:3 with image notitle, "
-                      "$bound_righty with lines lw 1.5 lc rgb '#2171b5' title 'limit boundary, righty', "
-                      "$bound_lefty with lines lw 1.5 dt 2 lc rgb '#d94801' title 'limit boundary, lefty'";
-    if (legend)
-        out += ", keyentry with boxes fs solid 1.0 fc rgb '#c7e9c0' title 'reachable, both elbows', "
-               "keyentry with boxes fs solid 1.0 fc rgb '#c6dbef' title 'righty only', "
-               "keyentry with boxes fs solid 1.0 fc rgb '#fdd0a2' title 'lefty only'";
-    return out;
+// The rings of a region (outer and holes) as lines, for its outline.
+void outline_block(std::ostream& s, const char* name, const PlanarRegion& region) {
+    s << name << " << EOD\n";
+    for (const PlanarPolygon& p : region) {
+        for (const Vec2& v : p.outer) s << Num{v.x()} << ' ' << Num{v.y()} << '\n';
+        s << '\n';
+        for (const auto& hole : p.holes) {
+            for (const Vec2& v : hole) s << Num{v.x()} << ' ' << Num{v.y()} << '\n';
+            s << '\n';
+        }
+    }
+    if (region.empty()) s << "NaN NaN\n";
+    s << "EOD\n";
+}
+
+// Which fills an envelope has (a legend lists only those).
+struct EnvelopeFills {
+    bool both = false, righty_only = false, lefty_only = false;
+};
+
+EnvelopeFills envelope_data(std::ostream& s, const RobotModel& model) {
+    const EnvelopeRegions regions = envelope_regions(model);
+    region_block(s, "$righty", regions.righty);
+    region_block(s, "$lefty", regions.lefty);
+    region_block(s, "$both", regions.both);
+    outline_block(s, "$bound_righty", regions.righty);
+    outline_block(s, "$bound_lefty", regions.lefty);
+    const double both = region_area(regions.both), tiny = 1e-6 * model.reach() * model.reach();
+    return {both > tiny, region_area(regions.righty) - both > tiny, region_area(regions.lefty) - both > tiny};
+}
+
+// Plot clauses that draw the envelope: each elbow's region filled, the part both reach over them, their
+// outlines (the joint-limit boundaries); with `legend`, a legend entry for each fill present.
+std::string envelope_layers(const EnvelopeFills& fills, bool legend) {
+    std::ostringstream o;
+    o << "$righty with filledcurves closed fs solid 1.0 noborder fc rgb '" << kRightyFill << "' notitle, "
+      << "$lefty with filledcurves closed fs solid 1.0 noborder fc rgb '" << kLeftyFill << "' notitle, "
+      << "$both with filledcurves closed fs solid 1.0 noborder fc rgb '" << kBothFill << "' notitle, "
+      << "$bound_righty with lines lw 1.5 lc rgb '" << kRightyLine << "' title 'joint-limit boundary, righty elbow', "
+      << "$bound_lefty with lines lw 1.5 dt 2 lc rgb '" << kLeftyLine << "' title 'joint-limit boundary, lefty elbow'";
+    if (legend) {
+        auto box = [&](const char* colour, const char* what) {
+            o << ", keyentry with boxes fs solid 1.0 border lc rgb '#999999' fc rgb '" << colour << "' title '" << what << "'";
+        };
+        if (fills.both) box(kBothFill, "reachable with both elbows");
+        if (fills.righty_only) box(kRightyFill, "reachable righty only (theta_2 >= 0)");
+        if (fills.lefty_only) box(kLeftyFill, "reachable lefty only (theta_2 <= 0)");
+        box("#ffffff", "out of reach");
+    }
+    return o.str();
 }
 
 void xy_frame(std::ostream& s, const RobotModel& model, const std::string& title) {
     const double r = model.reach() * 1.08;
     s << "set title " << gp_title(title) << "\nset size ratio -1\nset xlabel 'x [m]'\nset ylabel 'y [m]'\n"
       << "set xrange [" << Num{-r} << ":" << Num{r} << "]\nset yrange [" << Num{-r} << ":" << Num{r} << "]\n"
-      << "set key outside right top box opaque\nset grid\n";
+      << "set key outside right top vertical Left reverse box opaque\nset grid front\n";
 }
 
 void reset_frame(std::ostream& s) {
     s << "unset title\nset size noratio\nset autoscale xy\nset offsets 0, 0, 0, 0\nset key default\n"
-         "set key inside top right box opaque\n";
+         "unset arrow\nunset label\nunset object\nset lmargin -1\nset rmargin -1\nset tmargin -1\nset bmargin -1\n"
+         "set grid back\nunset colorbox\nset format y '% h'\n";
+}
+
+// The time written in a plot ("0.52 s"): three significant digits, at least to the millisecond.
+std::string seconds(double t) {
+    char b[32];
+    std::snprintf(b, sizeof b, std::abs(t) >= 10.0 ? "%.2f s" : "%.3g s", t);
+    return b;
 }
 
 // gnuplot reports errors as '"file", line N: message' (warnings say so); it also prints notes such as
@@ -266,11 +327,85 @@ struct Renderer {
         s << "set terminal " << terminal << "\nset output " << gp_quote(outputs.back().first) << "\n";
     }
 
+    EnvelopeFills fills;
+    std::optional<double> fail_time;  // the first instant of an infeasible plan's first violation [s]
+    std::string plan_shown = "$plan"; // the plan's rows the time plots show: up to fail_time
+
+    bool has_plan() const { return in.data && in.trajectory && !in.data->plan.empty(); }
+    bool has_sim() const { return in.data && !in.data->sim.empty(); }
+
+    // A gnuplot data block of rows of numbers (those with t <= until when given).
+    template <typename Rows>
+    void block(const char* name, const Rows& rows, std::optional<double> until = std::nullopt) {
+        s << name << " << EOD\n";
+        size_t written = 0;
+        for (const auto& row : rows) {
+            if (until && row[0] > *until) break;
+            for (size_t c = 0; c < row.size(); ++c) s << (c ? " " : "") << Num{row[c]};
+            s << '\n';
+            ++written;
+        }
+        if (written == 0) s << "NaN NaN\n";
+        s << "EOD\n";
+    }
+
+    // The instants the arm is drawn at on arm.png: (t, q), spread evenly along the tip's path (by arc
+    // length: a closed path gets them around it, not piled at its start and end), or in time when the
+    // tip does not move.
+    std::vector<std::pair<double, Vec2>> poses() const {
+        std::vector<std::pair<double, Vec2>> candidates;
+        if (has_sim()) {
+            for (const auto& r : in.data->sim)
+                candidates.emplace_back(r[sim_col::t - 1], deg_to_rad(Vec2(r[sim_col::q1 - 1], r[sim_col::q2 - 1])));
+        } else if (in.trajectory) {
+            const double end = fail_time.value_or(in.trajectory->duration());
+            for (int k = 0; k <= 2000; ++k) {
+                const TrajectorySample p = in.trajectory->sample(end * k / 2000.0);
+                if (p.solvable) candidates.emplace_back(p.t, p.q);
+            }
+        }
+        if (candidates.empty()) return {{0.0, in.start_q}};
+        std::vector<double> length{0.0};
+        for (size_t k = 1; k < candidates.size(); ++k)
+            length.push_back(length.back() + (tip_position(*in.model, candidates[k].second) -
+                                              tip_position(*in.model, candidates[k - 1].second)).norm());
+        const double total = length.back();
+        const Vec2 first = tip_position(*in.model, candidates.front().second), last = tip_position(*in.model, candidates.back().second);
+        const bool moves = total > 1e-4 * in.model->reach();
+        const bool closed = moves && (last - first).norm() < 0.02 * total;
+        const int n = 7;
+        std::vector<std::pair<double, Vec2>> out;
+        for (int k = 0; k < n; ++k) {
+            const double u = closed ? static_cast<double>(k) / n : static_cast<double>(k) / (n - 1);
+            size_t i;
+            if (moves) {
+                i = static_cast<size_t>(std::lower_bound(length.begin(), length.end(), u * total) - length.begin());
+            } else {
+                const double t = candidates.front().first + u * (candidates.back().first - candidates.front().first);
+                i = static_cast<size_t>(std::lower_bound(candidates.begin(), candidates.end(), t,
+                                                         [](const auto& c, double v) { return c.first < v; }) -
+                                        candidates.begin());
+            }
+            i = std::min(i, candidates.size() - 1);
+            if (out.empty() || out.back().first != candidates[i].first) out.push_back(candidates[i]);
+        }
+        return out;
+    }
+
     void data() {
-        envelope_data(s, *in.model);
+        fills = envelope_data(s, *in.model);
         const PlotData* d = in.data;
+        if (in.report && !in.report->feasible() && !in.report->violations.empty()) {
+            double t = in.report->violations.front().time;
+            for (const Violation& v : in.report->violations) t = std::min(t, v.time);
+            fail_time = t;
+        }
         if (has_plan()) {
             block("$plan", d->plan);
+            if (fail_time && !d->plan.empty() && d->plan.front()[0] <= *fail_time) {
+                block("$plan_feasible", d->plan, fail_time);
+                plan_shown = "$plan_feasible";
+            }
             s << "$unreachable << EOD\n";
             for (const Vec2& p : d->unreachable) s << Num{p.x()} << ' ' << Num{p.y()} << '\n';
             if (d->unreachable.empty()) s << "NaN NaN\n";
@@ -282,180 +417,417 @@ struct Renderer {
             s << "EOD\n";
         }
         if (has_sim()) block("$sim", d->sim);
-        // The arm at evenly spaced instants: base, elbow, tip, blank line.
+        // The arm at its instants: base, elbow, tip, blank line; their time labels at the tip.
+        std::ostringstream labels;
         s << "$arms << EOD\n";
-        std::vector<Vec2> poses;
-        if (has_sim() && !d->sim_poses.empty()) {
-            poses = d->sim_poses;
-        } else if (in.trajectory) {
-            for (int k = 0; k < 7; ++k) poses.push_back(in.trajectory->sample(in.trajectory->duration() * k / 6.0).q);
-        } else {
-            poses.push_back(in.start_q);
-        }
-        for (const Vec2& q : poses) {
+        for (const auto& [t, q] : poses()) {
             const ArmPose pose = forward_kinematics(*in.model, q);
             s << "0 0\n" << Num{pose.elbow.x()} << ' ' << Num{pose.elbow.y()} << '\n'
               << Num{pose.tip.x()} << ' ' << Num{pose.tip.y()} << "\n\n";
+            labels << Num{pose.tip.x()} << ' ' << Num{pose.tip.y()} << " \"t = " << seconds(t) << "\"\n";
         }
+        s << "EOD\n$arm_labels << EOD\n" << labels.str() << "EOD\n";
+        if (in.velocity_ellipses) ellipses_data();
         const Vec2 start = tip_position(*in.model, in.start_q);
-        s << "EOD\n$start << EOD\n" << Num{start.x()} << ' ' << Num{start.y()} << "\nEOD\n";
+        s << "$start << EOD\n" << Num{start.x()} << ' ' << Num{start.y()} << "\nEOD\n";
+        if (fail_time) {
+            const Violation& v = first_violation();
+            s << "$failure << EOD\n" << Num{v.point.x()} << ' ' << Num{v.point.y()} << "\nEOD\n";
+        }
     }
 
-    // A gnuplot data block of rows of numbers.
-    template <typename Rows>
-    void block(const char* name, const Rows& rows) {
-        s << name << " << EOD\n";
-        for (const auto& row : rows) {
-            for (size_t c = 0; c < row.size(); ++c) s << (c ? " " : "") << Num{row[c]};
+    const Violation& first_violation() const {
+        const Violation* first = &in.report->violations.front();
+        for (const Violation& v : in.report->violations)
+            if (v.time < first->time) first = &v;
+        return *first;
+    }
+
+    // Tip velocity ellipses {J(q) diag(qd_max) u : |u| = 1} at the drawn poses (qd_max the joint speed
+    // limits, 1 rad/s each without them), drawn to one scale that makes the largest 12 % of the reach.
+    double ellipse_scale = 0.0;  // [m drawn per m/s]
+    void ellipses_data() {
+        const Vec2 rates = in.model->parameters().max_velocity.value_or(Vec2(1.0, 1.0));
+        const auto at = poses();
+        double largest = 0.0;
+        for (const auto& [t, q] : at) {
+            const Mat2 m = jacobian(*in.model, q) * rates.asDiagonal();
+            largest = std::max(largest, std::sqrt(std::max(0.0, (m * m.transpose()).eigenvalues().real().maxCoeff())));
+        }
+        ellipse_scale = largest > 0.0 ? 0.12 * in.model->reach() / largest : 0.0;
+        s << "$ellipses << EOD\n";
+        for (const auto& [t, q] : at) {
+            const Mat2 m = jacobian(*in.model, q) * rates.asDiagonal();
+            const Vec2 tip = tip_position(*in.model, q);
+            for (int k = 0; k <= 72; ++k) {
+                const double a = 2.0 * kPi * k / 72.0;
+                const Vec2 p = tip + ellipse_scale * (m * Vec2(std::cos(a), std::sin(a)));
+                s << Num{p.x()} << ' ' << Num{p.y()} << '\n';
+            }
             s << '\n';
         }
         s << "EOD\n";
     }
 
-    bool has_plan() const { return in.data && in.trajectory && !in.data->plan.empty(); }
-    bool has_sim() const { return in.data && !in.data->sim.empty(); }
+    // Vertical lines at the segment junctions (labelled with the motion entry where one begins) and at
+    // the instant an infeasible plan fails; `labels` in the panel that carries them.
+    void time_marks(bool labels) {
+        if (in.trajectory) {
+            int last_motion = -1;
+            for (const Segment& seg : in.trajectory->segments()) {
+                const double t = seg.start_time;
+                if (t > 0.0)
+                    s << "set arrow from " << Num{t} << ", graph 0 to " << Num{t}
+                      << ", graph 1 nohead dt 3 lw 1 lc rgb '#777777' back\n";
+                if (labels && seg.index != last_motion)
+                    s << "set label 'motion[" << seg.index << "]' at " << Num{t} << ", graph 1 left offset 0.3, 0.55 font ',8' tc rgb '#555555' front\n";
+                last_motion = seg.index;
+            }
+        }
+        if (fail_time) {
+            s << "set arrow from " << Num{*fail_time} << ", graph 0 to " << Num{*fail_time} << ", graph 1 nohead lw 2.5 lc rgb '"
+              << kFailure << "' front\n";
+            if (labels)
+                s << "set label " << gp_quote(std::string("infeasible from t = ") + seconds(*fail_time) + ": " +
+                                              to_string(first_violation().kind))
+                  << " at " << Num{*fail_time} << ", graph 0.88 right offset -0.5, 0 font ',10' tc rgb '" << kFailure << "' front\n";
+        }
+    }
+    void unset_time_labels() { s << "unset label\n"; }
+
+    // The x range of the time plots: the plan's duration (the part shown of an infeasible one, with room
+    // to see where it stops), else the simulation's.
+    void time_range() {
+        double end = 0.0;
+        if (in.trajectory) end = in.trajectory->duration();
+        if (has_sim()) end = std::max(end, in.data->sim.back()[0]);
+        if (end > 0.0) s << "set xrange [0:" << Num{end} << "]\n";
+    }
 
     void arm() {
-        output("arm.png", "pngcairo size 1100,900 enhanced font 'sans,11'");
+        output("arm.png", "pngcairo size 1200,900 enhanced font 'sans,11'");
         xy_frame(s, *in.model, in.title + ": arm over the work envelope");
-        s << kEnvelopePalette << "plot " << envelope_layers(false);
-        if (has_plan()) s << ", $plan using 8:9 with lines lw 2 dt 2 lc rgb '#08519c' title 'planned tip path'";
-        if (has_sim()) s << ", $sim using 8:9 with lines lw 1.5 lc rgb '#cb181d' title 'simulated tip path'";
-        s << ", $arms with linespoints lw 3 pt 7 ps 0.9 lc rgb '#404040' title 'arm at 7 instants'"
+        s << "plot " << envelope_layers(fills, true);
+        if (has_plan()) s << ", $plan using " << plan_col::x << ":" << plan_col::y << " with lines lw 2 dt 2 lc rgb '" << kJoint2 << "' title 'planned tip path'";
+        if (has_sim()) s << ", $sim using " << sim_col::x << ":" << sim_col::y << " with lines lw 1.5 lc rgb '" << kJoint1 << "' title 'simulated tip path'";
+        if (in.velocity_ellipses && ellipse_scale > 0.0)
+            s << ", $ellipses with lines lw 1 lc rgb '#6a51a3' title " << gp_quote(
+                     "velocity ellipses: J diag(qd_{max}) u, |u| = 1 (1 m/s drawn " + format_significant(ellipse_scale, 3) + " m)");
+        s << ", $arms with linespoints lw 3 pt 7 ps 0.9 lc rgb '" << kArm << "' title 'arm, evenly along the path'"
+          << ", $arm_labels using 1:2:3 with labels offset char 1.2, 0.8 font ',9' tc rgb '" << kArm << "' notitle"
           << ", $start with points pt 7 ps 2 lc rgb '#238b45' title 'start'";
-        if (has_plan())
-            s << ", $targets with points pt 9 ps 1.8 lc rgb '#6a51a3' title 'segment targets'"
-              << ", $unreachable with points pt 2 ps 1.2 lw 2 lc rgb '#e31a1c' title 'unreachable / elbow change'";
+        if (has_plan()) {
+            if (!in.trajectory->segments().empty())
+                s << ", $targets with points pt 9 ps 1.8 lc rgb '#6a51a3' title 'segment targets'";
+            if (!in.data->unreachable.empty())
+                s << ", $unreachable with points pt 2 ps 1.2 lw 2 lc rgb '" << kFailure << "' title 'planned points out of reach'";
+        }
+        if (fail_time)
+            s << ", $failure with points pt 6 ps 4 lw 3 lc rgb '" << kFailure << "' title "
+              << gp_quote(std::string("infeasible from here: ") + to_string(first_violation().kind));
         s << "\n";
         reset_frame(s);
     }
 
     void envelope(const std::string& name = "envelope.png") {
-        output(name, "pngcairo size 1100,900 enhanced font 'sans,11'");
-        xy_frame(s, *in.model, "work envelope of " + in.model->parameters().name);
-        s << kEnvelopePalette << "plot " << envelope_layers(true) << "\n";
+        output(name, "pngcairo size 1200,900 enhanced font 'sans,11'");
+        xy_frame(s, *in.model, "work envelope of " + envelope_title(*in.model));
+        s << "plot " << envelope_layers(fills, true) << "\n";
         reset_frame(s);
+    }
+
+    // Limit lines +-limit [shown units] as plot clauses.
+    std::string limit_lines(const std::optional<Vec2>& limit, double scale, const char* what) const {
+        if (!limit) return "";
+        std::ostringstream o;
+        for (int j = 0; j < 2; ++j) {
+            const char* colour = j == 0 ? kJoint1 : kJoint2;
+            const double v = (*limit)[j] * scale;
+            o << ", " << Num{v} << " with lines lw 1.2 dt 4 lc rgb '" << colour << "' title '" << what << " limit, joint " << j + 1
+              << "', " << Num{-v} << " with lines lw 1.2 dt 4 lc rgb '" << colour << "' notitle";
+        }
+        return o.str();
+    }
+
+    std::string position_limits() const {
+        const Vec2 lo = rad_to_deg(in.model->q_min()), hi = rad_to_deg(in.model->q_max());
+        std::ostringstream o;
+        for (int j = 0; j < 2; ++j) {
+            if (std::max(std::abs(lo[j]), std::abs(hi[j])) > 400.0) continue;  // free to turn: no line to see
+            const char* colour = j == 0 ? kJoint1 : kJoint2;
+            o << ", " << Num{hi[j]} << " with lines lw 1.2 dt 4 lc rgb '" << colour << "' title 'joint " << j + 1
+              << " limits', " << Num{lo[j]} << " with lines lw 1.2 dt 4 lc rgb '" << colour << "' notitle";
+        }
+        return o.str();
+    }
+
+    // Two joints' curves, simulated and planned, columns of $sim and the shown plan.
+    std::string joint_curves(int sim1, int plan1, const char* what, const char* sim_word = "simulated",
+                             const char* plan_word = "planned") const {
+        std::ostringstream o;
+        bool first = true;
+        auto sep = [&] { o << (first ? "" : ", "); first = false; };
+        if (has_sim()) {
+            sep();
+            o << "$sim using 1:" << sim1 << " with lines lw 2 lc rgb '" << kJoint1 << "' title '" << what << "_1 " << sim_word << "', "
+              << "$sim using 1:" << sim1 + 1 << " with lines lw 2 lc rgb '" << kJoint2 << "' title '" << what << "_2 " << sim_word << "'";
+        }
+        if (has_plan() && plan1 > 0) {
+            sep();
+            o << plan_shown << " using 1:" << plan1 << " with lines lw 1.5 dt 2 lc rgb '" << kJoint1Plan << "' title '" << what
+              << "_1 " << plan_word << "', " << plan_shown << " using 1:" << plan1 + 1 << " with lines lw 1.5 dt 2 lc rgb '"
+              << kJoint2Plan << "' title '" << what << "_2 " << plan_word << "'";
+        }
+        return o.str();
     }
 
     void joints() {
         if (!has_plan() && !has_sim()) return;
-        output("joints.png", "pngcairo size 1100,900 enhanced font 'sans,11'");
-        s << "set multiplot layout 2,1 title " << gp_title(in.title + ": joint motion") << "\nset grid\nset xlabel 't [s]'\n";
-        auto panel = [&](const char* ylabel, int c1, int c2, const char* what) {
-            s << "set ylabel '" << ylabel << "'\nplot ";
-            bool first = true;
-            auto sep = [&] { s << (first ? "" : ", "); first = false; };
-            if (has_sim()) {
-                sep();
-                s << "$sim using 1:" << c1 << " with lines lw 2 lc rgb '#cb181d' title '" << what << "_1 simulated', "
-                  << "$sim using 1:" << c2 << " with lines lw 2 lc rgb '#08519c' title '" << what << "_2 simulated'";
-            }
-            if (has_plan()) {
-                sep();
-                s << "$plan using 1:" << c1 << " with lines lw 1.5 dt 2 lc rgb '#fc9272' title '" << what << "_1 planned', "
-                  << "$plan using 1:" << c2 << " with lines lw 1.5 dt 2 lc rgb '#6baed6' title '" << what << "_2 planned'";
-            }
-            s << "\n";
-        };
-        panel("q [deg]", 2, 3, "q");
-        panel("dq/dt [deg/s]", 4, 5, "qd");
+        output("joints.png", "pngcairo size 1200,1100 enhanced font 'sans,11'");
+        s << "set multiplot layout 3,1 title " << gp_title(in.title + ": joint motion") << "\n" << kTimeLayout
+          << "set grid\nset xlabel 't [s]'\n";
+        time_range();
+        const auto& p = in.model->parameters();
+        time_marks(true);
+        s << "set ylabel 'q [deg]'\nplot " << joint_curves(sim_col::q1, plan_col::q1, "q") << position_limits() << "\n";
+        unset_time_labels();
+        s << "set ylabel 'dq/dt [deg/s]'\nplot " << joint_curves(sim_col::qd1, plan_col::qd1, "qd")
+          << limit_lines(p.max_velocity, 180.0 / kPi, "velocity") << "\n";
+        s << "set ylabel 'd^2q/dt^2 [deg/s^2]'\nplot " << joint_curves(sim_col::qdd1, plan_col::qdd1, "qdd")
+          << limit_lines(p.max_acceleration, 180.0 / kPi, "acceleration") << "\n";
         s << "unset multiplot\n";
         reset_frame(s);
     }
 
     void torques() {
         if (!has_plan() && !has_sim()) return;
-        output("torques.png", "pngcairo size 1100,700 enhanced font 'sans,11'");
-        s << "set title " << gp_title(in.title + ": joint torques") << "\nset offsets 0, 0, graph 0.08, graph 0.08\nset grid\nset xlabel 't [s]'\nset ylabel 'torque [N m]'\nplot ";
+        if (in.torque_free && has_sim()) return energy();
+        output("torques.png", "pngcairo size 1200,700 enhanced font 'sans,11'");
+        s << "set title " << gp_title(in.title + ": joint torques") << "\n" << kTimeLayout
+          << "set grid\nset xlabel 't [s]'\nset ylabel 'torque [N m]'\n";
+        time_range();
+        time_marks(true);
+        s << "plot " << joint_curves(sim_col::tau1, plan_col::tau1, "tau", "applied", "planned (inverse dynamics)")
+          << limit_lines(in.model->parameters().max_torque, 1.0, "torque") << "\n";
+        reset_frame(s);
+    }
+
+    // Without torques (controller none) the energy is what is worth seeing: T + U and its drift from the
+    // start, which friction-free integration should keep at the integrator's tolerance.
+    void energy() {
+        const auto& rows = in.data->sim;
+        const double e0 = rows.front()[sim_col::energy - 1];
+        double drift = 0.0;
+        s << "$energy << EOD\n";
+        for (const auto& r : rows) {
+            const double e = r[sim_col::energy - 1];
+            drift = std::max(drift, std::abs(e - e0));
+            s << Num{r[0]} << ' ' << Num{e} << ' ' << Num{e - e0} << '\n';
+        }
+        s << "EOD\n";
+        output("energy.png", "pngcairo size 1200,900 enhanced font 'sans,11'");
+        const std::string note = "max |E - E_0| = " + format_significant(drift, 3) + " J" +
+                                 (e0 != 0.0 ? " (" + format_significant(drift / std::abs(e0), 3) + " of |E_0|)" : "");
+        s << "set multiplot layout 2,1 title " << gp_quote(in.title + ": energy, no torque applied; " + note) << " noenhanced\n"
+          << kTimeLayout << "set grid\nset xlabel 't [s]'\n";
+        time_range();
+        s << "set ylabel 'E = T + U [J]'\nplot $energy using 1:2 with lines lw 2 lc rgb '" << kJoint1 << "' title 'energy T + U'\n"
+          << "set ylabel 'E - E_0 [J]'\nset format y '%.1e'\nplot $energy using 1:3 with lines lw 1.5 lc rgb '" << kJoint2
+          << "' title 'drift E(t) - E(0)', 0 with lines lw 1 dt 4 lc rgb '#777777' notitle\nunset multiplot\n";
+        reset_frame(s);
+    }
+
+    void tip_speed() {
+        if (!has_plan() && !has_sim()) return;
+        output("tip_speed.png", "pngcairo size 1200,700 enhanced font 'sans,11'");
+        s << "set title " << gp_title(in.title + ": tip speed") << "\n" << kTimeLayout
+          << "set offsets 0, 0, graph 0.08, 0\nset grid\nset xlabel 't [s]'\nset ylabel 'tip speed |v| [m/s]'\nset yrange [0:*]\n";
+        time_range();
+        time_marks(true);
+        s << "plot ";
         bool first = true;
-        auto sep = [&] { s << (first ? "" : ", "); first = false; };
         if (has_sim()) {
-            sep();
-            s << "$sim using 1:6 with lines lw 2 lc rgb '#cb181d' title 'tau_1 applied', "
-              << "$sim using 1:7 with lines lw 2 lc rgb '#08519c' title 'tau_2 applied'";
+            s << "$sim using 1:" << sim_col::tip_speed << " with lines lw 2 lc rgb '" << kJoint1 << "' title 'simulated'";
+            first = false;
         }
-        if (has_plan()) {
-            sep();
-            s << "$plan using 1:6 with lines lw 1.5 dt 2 lc rgb '#fc9272' title 'tau_1 planned (inverse dynamics)', "
-              << "$plan using 1:7 with lines lw 1.5 dt 2 lc rgb '#6baed6' title 'tau_2 planned (inverse dynamics)'";
-        }
-        if (const auto& max = in.model->parameters().max_torque) {
-            s << ", " << Num{(*max)[0]} << " with lines lw 1 dt 4 lc rgb '#cb181d' title 'limit joint 1', "
-              << Num{-(*max)[0]} << " with lines lw 1 dt 4 lc rgb '#cb181d' notitle, "
-              << Num{(*max)[1]} << " with lines lw 1 dt 4 lc rgb '#08519c' title 'limit joint 2', "
-              << Num{-(*max)[1]} << " with lines lw 1 dt 4 lc rgb '#08519c' notitle";
-        }
+        if (has_plan())
+            s << (first ? "" : ", ") << plan_shown << " using 1:" << plan_col::tip_speed << " with lines lw 1.5 dt 2 lc rgb '"
+              << kJoint2 << "' title 'planned'";
         s << "\n";
         reset_frame(s);
     }
 
     void error() {
         if (!has_sim() || !has_plan()) return;
-        output("error.png", "pngcairo size 1100,800 enhanced font 'sans,11'");
-        s << "set multiplot layout 2,1 title " << gp_title(in.title + ": tracking error (simulated - planned)")
-          << "\nset grid\nset xlabel 't [s]'\n"
-          << "set ylabel 'tip error |e_{xy}| [mm]'\nplot $sim using 1:10 with lines lw 2 lc rgb '#cb181d' title '|e_{xy}|'\n"
-          << "set ylabel 'joint error [deg]'\nplot $sim using 1:11 with lines lw 2 lc rgb '#cb181d' title 'q_1 - q_{1,ref}', "
-          << "$sim using 1:12 with lines lw 2 lc rgb '#08519c' title 'q_2 - q_{2,ref}'\nunset multiplot\n";
+        output("error.png", "pngcairo size 1200,800 enhanced font 'sans,11'");
+        s << "set multiplot layout 2,1 title " << gp_title(in.title + ": tracking error (simulated - planned)") << "\n"
+          << kTimeLayout << "set grid\nset xlabel 't [s]'\n";
+        time_range();
+        time_marks(true);
+        s << "set ylabel 'tip error |e_{xy}| [mm]'\nplot $sim using 1:" << sim_col::e_xy << " with lines lw 2 lc rgb '" << kJoint1
+          << "' title '|e_{xy}|'\n";
+        unset_time_labels();
+        s << "set ylabel 'joint error [deg]'\nplot $sim using 1:" << sim_col::dq1 << " with lines lw 2 lc rgb '" << kJoint1
+          << "' title 'q_1 - q_{1,ref}', $sim using 1:" << sim_col::dq2 << " with lines lw 2 lc rgb '" << kJoint2
+          << "' title 'q_2 - q_{2,ref}'\nunset multiplot\n";
         reset_frame(s);
     }
 
     // Phase plane of the time-optimal segments: path speed against path position with the limit curves,
-    // the profile coloured by the limit that binds.
+    // the profile coloured by the limit that binds; one panel a segment, each in its own units (m and m/s
+    // for a path of the tip, the fraction 0..1 of a joint move and 1/s), or, for more than kPanels
+    // segments, one panel of all of them normalised (s / length, speed / the segment's top speed).
+    static constexpr size_t kPanels = 6;
     void phase() {
         if (!in.trajectory) return;
-        std::ostringstream d;
-        double offset = 0.0;
-        bool any = false;
-        d << "$phase << EOD\n";
-        for (const Segment& seg : in.trajectory->segments()) {
-            const TimeScaling* scaling = std::visit([](const auto& m) { return &m.scaling; }, seg.motion);
-            const auto* optimal = std::get_if<TimeOptimalProfile>(&scaling->profile());
-            if (!optimal) continue;
-            any = true;
-            for (const PhasePoint& p : optimal->phase()) {
-                const int code = p.binding.kind == LimitKind::torque ? 1 : p.binding.kind == LimitKind::velocity ? 2 : 3;
-                auto finite = [](double v) { return std::isfinite(v) ? v : NAN; };
-                d << Num{offset + p.s} << ' ' << Num{p.sd} << ' ' << Num{finite(p.sd_velocity)} << ' '
-                  << Num{finite(p.sd_dynamic)} << ' ' << Num{p.sd_controllable} << ' ' << code << '\n';
-            }
-            d << "\n";
-            offset += optimal->distance();
+        struct Item {
+            const Segment* seg;
+            size_t k;
+            const TimeOptimalProfile* profile;
+        };
+        std::vector<Item> items;
+        const auto& segments = in.trajectory->segments();
+        for (size_t k = 0; k < segments.size(); ++k) {
+            const TimeScaling* scaling = std::visit([](const auto& m) { return &m.scaling; }, segments[k].motion);
+            if (const auto* optimal = std::get_if<TimeOptimalProfile>(&scaling->profile())) items.push_back({&segments[k], k, optimal});
         }
-        d << "EOD\n";
-        if (!any) return;
-        s << d.str();
-        output("phase.png", "pngcairo size 1100,700 enhanced font 'sans,11'");
-        s << "set title " << gp_title(in.title + ": phase plane of the time-optimal segments") << "\n"
-          << "set grid\nset xlabel 'path position s [path unit: m for Cartesian, 0..1 for joint moves]'\n"
-          << "set ylabel 'path speed ds/dt [unit/s]'\nset yrange [0:*]\nset offsets 0, 0, graph 0.1, 0\n"
-          << "set palette defined (1 '#cb181d', 2 '#2171b5', 3 '#238b45')\nset cbrange [1:3]\nunset colorbox\n"
-          << "plot $phase using 1:3 with lines lw 1.5 dt 2 lc rgb '#2171b5' title 'joint-velocity limit curve', "
-          << "$phase using 1:4 with lines lw 1.5 dt 4 lc rgb '#cb181d' title 'all limits (maximum velocity curve)', "
-          << "$phase using 1:5 with lines lw 1 lc rgb '#888888' title 'controllable (can still stop)', "
-          << "$phase using 1:2:6 with lines lw 3 lc palette notitle, "
-          << "keyentry with lines lw 3 lc rgb '#cb181d' title 'time-optimal: torque limit binds', "
-          << "keyentry with lines lw 3 lc rgb '#2171b5' title 'velocity limit binds', "
-          << "keyentry with lines lw 3 lc rgb '#238b45' title 'acceleration limit binds'\n"
-          << "set yrange [*:*]\n";
+        if (items.empty()) return;
+        const bool normalised = items.size() > kPanels;
+        auto finite = [](double v) { return std::isfinite(v) ? v : NAN; };
+        for (size_t i = 0; i < items.size(); ++i) {
+            const auto& phase = items[i].profile->phase();
+            double top = 0.0;
+            for (const PhasePoint& p : phase) top = std::max(top, p.sd);
+            const double xs = normalised && items[i].profile->distance() > 0.0 ? 1.0 / items[i].profile->distance() : 1.0;
+            const double ys = normalised && top > 0.0 ? 1.0 / top : 1.0, x0 = normalised ? static_cast<double>(i) : 0.0;
+            s << "$phase" << i << " << EOD\n";
+            for (const PhasePoint& p : phase) {
+                const int code = p.binding.kind == LimitKind::torque ? 1 : p.binding.kind == LimitKind::velocity ? 2 : 3;
+                s << Num{x0 + xs * p.s} << ' ' << Num{ys * p.sd} << ' ' << Num{ys * finite(p.sd_velocity)} << ' '
+                  << Num{ys * finite(p.sd_dynamic)} << ' ' << Num{ys * p.sd_controllable} << ' ' << code << '\n';
+            }
+            if (phase.empty()) s << "NaN NaN NaN NaN NaN 1\n";
+            s << "EOD\n";
+        }
+        const size_t panels = normalised ? 1 : items.size();
+        output("phase.png", "pngcairo size 1200," + std::to_string(std::min<size_t>(1400, 300 + 330 * panels)) +
+                                " enhanced font 'sans,11'");
+        s << "set multiplot layout " << panels << ",1 title " << gp_title(in.title + ": phase plane of the time-optimal segments")
+          << "\n" << kTimeLayout << "set grid\nset yrange [0:*]\nset offsets 0, 0, graph 0.1, 0\n"
+          << "set palette defined (1 '" << kJoint1 << "', 2 '" << kRightyLine << "', 3 '#238b45')\nset cbrange [1:3]\nunset colorbox\n";
+        auto curves = [&](size_t i, bool legend) {
+            const std::string d = "$phase" + std::to_string(i);
+            auto title = [&](const char* t) { return legend ? std::string("title '") + t + "'" : std::string("notitle"); };
+            s << d << " using 1:3 with lines lw 1.5 dt 2 lc rgb '" << kRightyLine << "' " << title("joint-velocity limit curve") << ", "
+              << d << " using 1:4 with lines lw 1.5 dt 4 lc rgb '" << kJoint1 << "' " << title("all limits (maximum velocity curve)") << ", "
+              << d << " using 1:5 with lines lw 1 lc rgb '#888888' " << title("controllable (can still stop)") << ", "
+              << d << " using 1:2:6 with lines lw 3 lc palette notitle";
+            if (legend)
+                s << ", keyentry with lines lw 3 lc rgb '" << kJoint1 << "' title 'time-optimal: torque limit binds', "
+                  << "keyentry with lines lw 3 lc rgb '" << kRightyLine << "' title 'velocity limit binds', "
+                  << "keyentry with lines lw 3 lc rgb '#238b45' title 'acceleration limit binds'";
+        };
+        if (normalised) {
+            s << "set xlabel 'segment + s / its length  [1]'\nset ylabel 'ds/dt / its top speed  [1]'\nplot ";
+            for (size_t i = 0; i < items.size(); ++i) {
+                if (i) s << ", ";
+                curves(i, i == 0);
+            }
+            s << "\n";
+        } else {
+            for (size_t i = 0; i < items.size(); ++i) {
+                const bool joint = std::holds_alternative<JointMotion>(items[i].seg->motion);
+                s << "set title 'segment " << items[i].k << " (motion[" << items[i].seg->index << "], "
+                  << (joint ? "joint move" : "path of the tip") << ")' font ',10'\n"
+                  << "set xlabel " << (joint ? "'s: fraction of the joint move [1]'" : "'s: distance along the path [m]'") << "\n"
+                  << "set ylabel " << (joint ? "'ds/dt [1/s]'" : "'ds/dt [m/s]'") << "\nplot ";
+                curves(i, i == 0);
+                s << "\n";
+            }
+        }
+        s << "unset multiplot\nset yrange [*:*]\n";
         reset_frame(s);
     }
 
+    // arm.gif: the arm in real time (or `animate_speed` times it, said in every frame), its tip's trace,
+    // the planned path and the envelope in the PNGs' colours, t in the title, a legend below.
     void animation() {
         if (!in.animate) return;
         if (!in.data || in.data->frames.empty()) return;
-        output("arm.gif", "gif animate delay 4 loop 0 size 640,640 font 'sans,10'");
+        const AnimationTiming timing = in.animation;
+        output("arm.gif", "gif animate delay " + std::to_string(timing.delay_cs) + " loop 0 size 560,640 font 'sans,9'");
         const double r = in.model->reach() * 1.08;
         s << "set size ratio -1\nset xrange [" << Num{-r} << ":" << Num{r} << "]\nset yrange [" << Num{-r} << ":" << Num{r}
-          << "]\nset grid\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset key off\n";
+          << "]\nset grid front\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset key below horizontal maxcols 2 box opaque font ',8'\n";
+        std::string speed_note;
+        if (timing.speed != 1.0) speed_note = "   (played at " + format_significant(timing.speed, 3) + " x real time)";
+        const auto& rows = has_sim() ? in.data->sim : decltype(in.data->sim){};
         for (const auto& [t, q] : in.data->frames) {
             const ArmPose pose = forward_kinematics(*in.model, q);
-            s << "set title " << gp_title(in.title + "  t = " + std::to_string(t).substr(0, 5) + " s") << "\n"
-              << "plot $bound_righty with lines lc rgb '#9ecae1', $bound_lefty with lines dt 2 lc rgb '#fdae6b'";
-            if (has_plan()) s << ", $plan using 8:9 with lines dt 2 lc rgb '#08519c'";
-            s << ", '-' with linespoints lw 4 pt 7 lc rgb '#404040'\n0 0\n" << Num{pose.elbow.x()} << ' '
+            char when[32];
+            std::snprintf(when, sizeof when, "t = %.2f s", t);
+            s << "set title " << gp_title(in.title + "   " + when + speed_note) << "\nplot "
+              << "$righty with filledcurves closed fs solid 1.0 noborder fc rgb '" << kRightyFill << "' notitle, "
+              << "$lefty with filledcurves closed fs solid 1.0 noborder fc rgb '" << kLeftyFill << "' notitle, "
+              << "$both with filledcurves closed fs solid 1.0 noborder fc rgb '" << kBothFill << "' notitle, "
+              << "$bound_righty with lines lw 1 lc rgb '" << kRightyLine << "' notitle, "
+              << "$bound_lefty with lines lw 1 dt 2 lc rgb '" << kLeftyLine << "' notitle";
+            if (has_plan()) s << ", $plan using " << plan_col::x << ":" << plan_col::y << " with lines dt 2 lw 1.5 lc rgb '" << kJoint2 << "' title 'planned tip path'";
+            const size_t upto = static_cast<size_t>(
+                std::upper_bound(rows.begin(), rows.end(), t, [](double v, const auto& row) { return v < row[0]; }) - rows.begin());
+            if (upto >= 2)
+                s << ", $sim every ::0::" << upto - 1 << " using " << sim_col::x << ":" << sim_col::y << " with lines lw 1.5 lc rgb '"
+                  << kJoint1 << "' title 'simulated tip, so far'";
+            s << ", '-' with linespoints lw 4 pt 7 lc rgb '" << kArm << "' title 'arm'\n0 0\n" << Num{pose.elbow.x()} << ' '
               << Num{pose.elbow.y()} << '\n' << Num{pose.tip.x()} << ' ' << Num{pose.tip.y()} << "\ne\n";
         }
+        reset_frame(s);
+    }
+
+    // scarasim envelope --manipulability: per elbow, its region in bands of |det J| = L1 L2 |sin q2|,
+    // which depends on |p| alone (cos q2 = (|p|^2 - L1^2 - L2^2) / (2 L1 L2)). Each band's colour is
+    // |det J| at its middle radius; the bands are drawn as nested discs clipped to the region, outermost
+    // first, so that neighbours meet without a gap.
+    void manipulability(const std::string& name) {
+        const RobotModel& m = *in.model;
+        const EnvelopeRegions regions = envelope_regions(m);
+        const ReachRadii radii = reach_radii(m);
+        const double top = m.l1() * m.l2();
+        constexpr int kBands = 40;
+        auto det_at = [&](double r) {
+            const double c = std::clamp((r * r - m.link_lengths_squared()) * m.inverse_two_l1_l2(), -1.0, 1.0);
+            return top * std::sqrt(std::max(0.0, 1.0 - c * c));
+        };
+        std::vector<double> values[2];
+        for (int e = 0; e < 2; ++e) {
+            const PlanarRegion& region = e == 0 ? regions.righty : regions.lefty;
+            for (int k = kBands; k >= 1; --k) {
+                const double r_out = radii.inner + (radii.outer - radii.inner) * k / kBands;
+                const double r_mid = radii.inner + (radii.outer - radii.inner) * (k - 0.5) / kBands;
+                region_block(s, ("$band" + std::to_string(e) + "_" + std::to_string(k)).c_str(),
+                             clip_to_annulus(region, 0.0, r_out * (1.0 + 1e-9)));
+                values[e].push_back(det_at(r_mid));
+            }
+        }
+        outline_block(s, "$bound_righty", regions.righty);
+        outline_block(s, "$bound_lefty", regions.lefty);
+        output(name, "pngcairo size 1500,760 enhanced font 'sans,11'");
+        const double r = m.reach() * 1.08;
+        s << "set multiplot layout 1,2 title " << gp_title("manipulability |det J| = L_1 L_2 |sin theta_2| over the work envelope of " +
+                                                              envelope_title(m)) << "\n"
+          << "set size ratio -1\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset xrange [" << Num{-r} << ":" << Num{r} << "]\nset yrange ["
+          << Num{-r} << ":" << Num{r} << "]\nset grid front\nset key off\n"
+          << "set palette defined (0 '#440154', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#fde725')\n"
+          << "set cbrange [0:" << Num{top} << "]\nset cblabel '|det J| [m^2]'\nset colorbox vertical\n";
+        for (int e = 0; e < 2; ++e) {
+            s << "set title '" << (e == 0 ? "righty elbow (theta_2 >= 0)" : "lefty elbow (theta_2 <= 0)") << "'\nplot ";
+            for (int k = kBands, i = 0; k >= 1; --k, ++i)
+                s << (i ? ", " : "") << "$band" << e << "_" << k << " with filledcurves closed fs solid 1.0 noborder fc palette cb "
+                  << Num{values[e][static_cast<size_t>(i)]} << " notitle";
+            s << ", " << (e == 0 ? "$bound_righty with lines lw 1.5 lc rgb '" : "$bound_lefty with lines lw 1.5 dt 2 lc rgb '")
+              << (e == 0 ? kRightyLine : kLeftyLine) << "' notitle\n";
+        }
+        s << "unset multiplot\n";
         reset_frame(s);
     }
 
@@ -510,20 +882,49 @@ struct Renderer {
 
 }  // namespace
 
-std::vector<std::string> render_run_plots(const PlotInput& input, const std::string& dir) {
-    Renderer r(input, fs::path(dir), dir);
+std::string envelope_title(const RobotModel& model) {
+    const std::string& name = model.parameters().name;
+    const std::string suffix = " (modified)";
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) return name;
+    const std::string base = name.substr(0, name.size() - suffix.size());
+    const std::optional<RobotParameters> preset = find_preset(base);
+    if (!preset) return name;
+    const RobotParameters& p = model.parameters();
+    const bool same_shape = p.links[0].length == preset->links[0].length && p.links[1].length == preset->links[1].length &&
+                            p.q_min == preset->q_min && p.q_max == preset->q_max;
+    return same_shape ? base : name;
+}
+
+namespace {
+void draw_run_plots(Renderer& r) {
     r.data();
     r.arm();
     r.envelope();
     r.joints();
     r.torques();
+    r.tip_speed();
     r.error();
     r.phase();
     r.animation();
+}
+}  // namespace
+
+std::vector<std::string> render_run_plots(const PlotInput& input, const std::string& dir) {
+    Renderer r(input, fs::path(dir), dir);
+    draw_run_plots(r);
     return r.run();
 }
 
-void render_envelope_plot(const RobotModel& model, const std::string& png_path) {
+std::string run_plots_script(const PlotInput& input, const std::string& dir) {
+    Renderer r(input, fs::path(dir), dir);
+    draw_run_plots(r);
+    return r.s.str();
+}
+
+namespace {
+// One plot of a robot to a file, device, FIFO or "-" (standard output) as AtomicFile writes them.
+template <typename Draw>
+void render_single(const RobotModel& model, const std::string& png_path, Draw draw) {
     PlotInput input;
     input.model = &model;
     // Refuses a folder or a disk before gnuplot runs. A regular file gets its temporary beside it; a
@@ -540,9 +941,20 @@ void render_envelope_plot(const RobotModel& model, const std::string& png_path) 
     }
     Renderer r(input, fs::path(work), work);
     r.single_output = png_path;
-    envelope_data(r.s, model);
-    r.envelope();
+    draw(r);
     r.run();
+}
+}  // namespace
+
+void render_envelope_plot(const RobotModel& model, const std::string& png_path) {
+    render_single(model, png_path, [&](Renderer& r) {
+        r.fills = envelope_data(r.s, model);
+        r.envelope();
+    });
+}
+
+void render_manipulability_plot(const RobotModel& model, const std::string& png_path) {
+    render_single(model, png_path, [&](Renderer& r) { r.manipulability("manipulability.png"); });
 }
 
 }  // namespace scarasim

@@ -195,9 +195,18 @@ Trajectory plan_motion(const RobotModel& model, const Vec2& start_q, const std::
 void sample_plan(const Trajectory& trajectory, const RobotModel& model, double rate,
                  const std::function<void(const PlanRow&)>& sink) {
     const TimeGrid grid(trajectory.duration(), rate);
+    const double end = trajectory.duration();
     for (long k = 0; k < grid.rows(); ++k) {
         PlanRow row;
-        row.sample = trajectory.sample(grid.at(k));
+        const double t = grid.at(k);
+        // The row at the plan's end T is the motion's last instant: its acceleration and torque as the
+        // motion reaches T (the last segment at its end), not those of the rest that follows (0).
+        if (t >= end && !trajectory.segments().empty()) {
+            row.sample = trajectory.sample_segment(trajectory.segments().size() - 1, trajectory.segments().back().duration());
+            row.sample.t = t;
+        } else {
+            row.sample = trajectory.sample(t);
+        }
         row.tau = inverse_dynamics(model, row.sample.q, row.sample.qd, row.sample.qdd);
         row.det_j = jacobian_determinant(model, row.sample.q);
         sink(row);

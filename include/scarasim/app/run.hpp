@@ -17,6 +17,8 @@ struct RunOptions {
     std::string output_dir;  ///< "" : the task's output.dir, else out/<task name>
     bool plots = true;       ///< and the task's output.plots
     bool animate = false;    ///< an animated GIF of the arm as well
+    double animate_speed = 1.0;      ///< arm.gif plays at this many times real time (> 0)
+    bool velocity_ellipses = false;  ///< arm.png draws the tip velocity ellipses at its poses
     bool quiet = false;      ///< no report on the log stream
     bool wait_for_folder = true;       ///< wait while another process writes the folder; else fail at once
     std::ostream* warnings = nullptr;  ///< "scarasim: warning: ..." lines (plots skipped, waiting); none if null

@@ -31,18 +31,37 @@ private:
     std::array<std::size_t, N> min_at_{}, max_at_{};
 };
 
+/// Columns of PlotData::plan (1-based, as gnuplot's `using` counts).
+namespace plan_col {
+enum : int { t = 1, q1, q2, qd1, qd2, qdd1, qdd2, tau1, tau2, x, y, tip_speed, count = tip_speed };
+}
+/// Columns of PlotData::sim (1-based, as gnuplot's `using` counts).
+namespace sim_col {
+enum : int { t = 1, q1, q2, qd1, qd2, qdd1, qdd2, tau1, tau2, x, y, tip_speed, e_xy, dq1, dq2, energy, count = energy };
+}
+
 /// The data of a run's plots.
 struct PlotData {
-    /// Planned rows: t [s], q1, q2 [deg], qd1, qd2 [deg/s], tau1, tau2 [N m], x, y [m].
-    std::vector<std::array<double, 9>> plan;
+    /// Planned rows (plan_col): t [s], q1, q2 [deg], qd1, qd2 [deg/s], qdd1, qdd2 [deg/s^2], tau1, tau2
+    /// [N m], x, y [m], tip speed |(xd, yd)| [m/s]; rows where the plan has no joint motion are left out.
+    std::vector<std::array<double, plan_col::count>> plan;
     /// Tip points the plan asks for that the robot cannot reach (at most kMaxMarks, spread in time).
     std::vector<Vec2> unreachable;
-    /// Simulated rows: t, q1, q2, qd1, qd2, tau1, tau2, x, y, e_xy [mm], q1 - q1_ref, q2 - q2_ref [deg].
-    std::vector<std::array<double, 12>> sim;
-    /// The arm at 7 evenly spaced rows of the simulation [rad].
-    std::vector<Vec2> sim_poses;
+    /// Simulated rows (sim_col): t, q1, q2, qd1, qd2, qdd1, qdd2, tau1, tau2, x, y, tip speed, e_xy [mm],
+    /// q1 - q1_ref, q2 - q2_ref [deg], energy T + U [J].
+    std::vector<std::array<double, sim_col::count>> sim;
     /// Frames of the animation: (t [s], q [rad]) at evenly spaced rows of the simulation.
     std::vector<std::pair<double, Vec2>> frames;
+};
+
+/// The frames of arm.gif and their delay: real time divided by `speed` (a GIF's delay is a whole number
+/// of 1/100 s, at least 4; at most kMaxFrames frames, a longer motion gets a longer delay).
+struct AnimationTiming {
+    static constexpr std::size_t kMaxFrames = 400;
+    std::size_t frames = 0;    ///< frame k shows t = duration k / (frames - 1)
+    int delay_cs = 4;          ///< [1/100 s] per frame; frames x delay = duration / speed within one frame
+    double speed = 1.0;        ///< played at `speed` times real time
+    static AnimationTiming of(double duration, double speed);
 };
 
 /// Gathers PlotData from the rows as they stream by.
@@ -50,21 +69,19 @@ class PlotRecorder {
 public:
     static constexpr std::size_t kMaxPlotRows = 10000;
     static constexpr std::size_t kMaxMarks = 2000;
-    static constexpr std::size_t kPoses = 7;
-    static constexpr std::size_t kFrames = 100;
 
-    /// How many rows the plan and the simulation will have (for the decimation).
-    PlotRecorder(std::size_t plan_rows, std::size_t sim_rows);
+    /// How many rows the plan and the simulation will have (for the decimation), and the animation's frames.
+    PlotRecorder(std::size_t plan_rows, std::size_t sim_rows, std::size_t frames = 100);
     void plan_row(const PlanRow& row);
     void sim_row(const SimRow& row);
     /// The data, every stream closed (call once the rows are through).
     const PlotData& data();
 
 private:
-    RowDecimator<9> plan_;
-    RowDecimator<12> sim_;
-    std::size_t plan_rows_, sim_rows_, plan_seen_ = 0, sim_seen_ = 0, unreachable_seen_ = 0;
-    std::size_t next_pose_ = 0, next_frame_ = 0;  ///< the next pose and frame due
+    RowDecimator<plan_col::count> plan_;
+    RowDecimator<sim_col::count> sim_;
+    std::size_t plan_rows_, sim_rows_, frame_count_, plan_seen_ = 0, sim_seen_ = 0, unreachable_seen_ = 0;
+    std::size_t next_frame_ = 0;  ///< the next frame due
     Vec2 last_q_ = Vec2::Zero();
     double last_t_ = 0.0;
     PlotData data_;

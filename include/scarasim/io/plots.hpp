@@ -1,5 +1,6 @@
 // PNG plots through one gnuplot process (pngcairo, a script file it is given): arm, envelope, joints,
-// torques, error, and optionally an animated GIF of the arm.
+// torques or energy, tip speed, error, phase plane, and optionally an animated GIF of the arm; the
+// envelope and manipulability maps of `scarasim envelope`.
 #pragma once
 
 #include <string>
@@ -21,6 +22,9 @@ struct PlotInput {
     const PlotData* data = nullptr;                 ///< the plan's and the simulation's rows, decimated
     std::string title;
     bool animate = false;
+    AnimationTiming animation;       ///< arm.gif's frames (PlotRecorder's) and delay
+    bool velocity_ellipses = false;  ///< arm.png: tip velocity ellipses at the drawn poses
+    bool torque_free = false;        ///< no torque acts (controller none): energy.png instead of torques.png
 };
 
 /// gnuplot is not on PATH, failed, or drew no complete image: a run goes on without its plots.
@@ -37,8 +41,20 @@ public:
 /// is), and then publishes nothing.
 std::vector<std::string> render_run_plots(const PlotInput& input, const std::string& dir);
 
+/// The gnuplot script render_run_plots gives gnuplot (its outputs under temporary names in `dir`), for
+/// inspection: nothing is run or written.
+std::string run_plots_script(const PlotInput& input, const std::string& dir);
+
+/// The title of the envelope plot: the robot's name, "(modified)" only when what shapes the envelope
+/// (link lengths, joint limits) differs from the preset it names; torque or mass changes do not.
+std::string envelope_title(const RobotModel& model);
+
 /// The envelope plot alone (scarasim envelope), to a file, device, FIFO or "-" (standard output) as
 /// AtomicFile writes them.
 void render_envelope_plot(const RobotModel& model, const std::string& png_path);
+
+/// The manipulability map (scarasim envelope --manipulability): one panel per elbow, its reachable area
+/// in bands of |det J| = L1 L2 |sin q2| (a function of |p| alone), written as render_envelope_plot does.
+void render_manipulability_plot(const RobotModel& model, const std::string& png_path);
 
 }  // namespace scarasim
