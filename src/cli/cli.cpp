@@ -126,14 +126,14 @@ int command_envelope(const RobotChoice& robot, const std::string& png, const std
     if (!png.empty()) OutputTarget::of(png);
     std::ostream& report = png == "-" || csv == "-" ? std::cerr : out;
     const RobotModel model = robot.model();
-    const EnvelopeGrid grid = compute_envelope(model, 401);
-    double area[4] = {0, 0, 0, 0};
-    for (unsigned char c : grid.cells) area[c] += grid.step * grid.step;
+    const EnvelopeRegions regions = envelope_regions(model);
+    const double both = region_area(regions.both);
     const ReachRadii radii = reach_radii(model);
     report << "robot " << model.parameters().name << ": reach " << fixed(radii.inner, 6) << " .. "
            << fixed(radii.outer, 6) << " m\n"
-           << "reachable area: both elbows " << fixed(area[3], 4) << " m^2, righty only " << fixed(area[1], 4)
-           << " m^2, lefty only " << fixed(area[2], 4) << " m^2 (grid " << grid.n << " x " << grid.n << ")\n";
+           << "reachable area: both elbows " << fixed(both, 4) << " m^2, righty only " << fixed(region_area(regions.righty) - both, 4)
+           << " m^2, lefty only " << fixed(region_area(regions.lefty) - both, 4)
+           << " m^2 (polygons of the joint-limit boundary, 0.5 deg steps)\n";
     if (!csv.empty()) {
         CsvWriter w(csv, {"elbow", "edge", "q1", "q2", "x", "y"});
         for (const EnvelopeCurve& c : envelope_boundary(model))

@@ -22,6 +22,7 @@
 
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/output_files.hpp"
+#include "scarasim/model/dynamics.hpp"
 #include "scarasim/model/kinematics.hpp"
 #include "scarasim/model/presets.hpp"
 #include "scarasim/model/workspace.hpp"
@@ -66,7 +67,7 @@ constexpr const char* kArm = "#404040";
 
 // Time plots: the plot area between fixed margins, the legend to its right, outside the data.
 constexpr const char* kTimeLayout =
-    "set lmargin at screen 0.08\nset rmargin at screen 0.70\nset key outside right top vertical Left reverse box opaque\n"
+    "set lmargin at screen 0.08\nset rmargin at screen 0.70\nset key at screen 0.715, graph 1 left top vertical Left reverse box opaque\n"
     "set offsets 0, 0, graph 0.06, graph 0.06\n";
 
 // A region's polygons as a gnuplot data block, one polygon a block of lines: its outer ring, then each
@@ -418,13 +419,25 @@ struct Renderer {
         }
         if (has_sim()) block("$sim", d->sim);
         // The arm at its instants: base, elbow, tip, blank line; their time labels at the tip.
+        // Labels away from the path: outwards from its centre for a closed path, else from the base.
         std::ostringstream labels;
         s << "$arms << EOD\n";
-        for (const auto& [t, q] : poses()) {
+        const auto shown = poses();
+        Vec2 centre = Vec2::Zero();
+        for (const auto& pose : shown) centre += tip_position(*in.model, pose.second);
+        centre /= static_cast<double>(shown.size());
+        double spread = 0.0;
+        for (const auto& pose : shown) spread = std::max(spread, (tip_position(*in.model, pose.second) - centre).norm());
+        const bool around = shown.size() > 2 && (tip_position(*in.model, shown.front().second) -
+                                                 tip_position(*in.model, shown.back().second)).norm() < spread;
+        for (const auto& [t, q] : shown) {
             const ArmPose pose = forward_kinematics(*in.model, q);
             s << "0 0\n" << Num{pose.elbow.x()} << ' ' << Num{pose.elbow.y()} << '\n'
               << Num{pose.tip.x()} << ' ' << Num{pose.tip.y()} << "\n\n";
-            labels << Num{pose.tip.x()} << ' ' << Num{pose.tip.y()} << " \"t = " << seconds(t) << "\"\n";
+            Vec2 away = around ? Vec2(pose.tip - centre) : pose.tip;
+            away = away.norm() > 1e-9 ? Vec2(away.normalized()) : Vec2(1.0, 0.0);
+            const Vec2 at = pose.tip + 0.045 * in.model->reach() * away;
+            labels << Num{at.x()} << ' ' << Num{at.y()} << " \"" << seconds(t) << "\"\n";
         }
         s << "EOD\n$arm_labels << EOD\n" << labels.str() << "EOD\n";
         if (in.velocity_ellipses) ellipses_data();
@@ -490,7 +503,8 @@ struct Renderer {
             if (labels)
                 s << "set label " << gp_quote(std::string("infeasible from t = ") + seconds(*fail_time) + ": " +
                                               to_string(first_violation().kind))
-                  << " at " << Num{*fail_time} << ", graph 0.88 right offset -0.5, 0 font ',10' tc rgb '" << kFailure << "' front\n";
+                  << " at " << Num{*fail_time} << ", graph 0.5 right offset -0.8, 0 font ',10' tc rgb '" << kFailure
+                  << "' boxed front\nset style textbox opaque noborder\n";
         }
     }
     void unset_time_labels() { s << "unset label\n"; }
@@ -512,9 +526,9 @@ struct Renderer {
         if (has_sim()) s << ", $sim using " << sim_col::x << ":" << sim_col::y << " with lines lw 1.5 lc rgb '" << kJoint1 << "' title 'simulated tip path'";
         if (in.velocity_ellipses && ellipse_scale > 0.0)
             s << ", $ellipses with lines lw 1 lc rgb '#6a51a3' title " << gp_quote(
-                     "velocity ellipses: J diag(qd_{max}) u, |u| = 1 (1 m/s drawn " + format_significant(ellipse_scale, 3) + " m)");
-        s << ", $arms with linespoints lw 3 pt 7 ps 0.9 lc rgb '" << kArm << "' title 'arm, evenly along the path'"
-          << ", $arm_labels using 1:2:3 with labels offset char 1.2, 0.8 font ',9' tc rgb '" << kArm << "' notitle"
+                     "tip velocity at |qd_i| = qd_{max,i} (1 m/s: " + format_significant(1e3 * ellipse_scale, 2) + " mm)");
+        s << ", $arms with linespoints lw 3 pt 7 ps 0.9 lc rgb '" << kArm << "' title 'arm (labels: t), evenly along the path'"
+          << ", $arm_labels using 1:2:3 with labels center font ',9' tc rgb '" << kArm << "' notitle"
           << ", $start with points pt 7 ps 2 lc rgb '#238b45' title 'start'";
         if (has_plan()) {
             if (!in.trajectory->segments().empty())
@@ -618,11 +632,14 @@ struct Renderer {
         const auto& rows = in.data->sim;
         const double e0 = rows.front()[sim_col::energy - 1];
         double drift = 0.0;
-        s << "$energy << EOD\n";
+        s << "$energy << EOD\n";  // t, E, E - E0, T = qd^T M(q) qd / 2, U = E - T
         for (const auto& r : rows) {
             const double e = r[sim_col::energy - 1];
+            const Vec2 q = deg_to_rad(Vec2(r[sim_col::q1 - 1], r[sim_col::q2 - 1]));
+            const Vec2 qd = deg_to_rad(Vec2(r[sim_col::qd1 - 1], r[sim_col::qd2 - 1]));
+            const double kinetic = 0.5 * qd.dot(mass_matrix(*in.model, q) * qd);
             drift = std::max(drift, std::abs(e - e0));
-            s << Num{r[0]} << ' ' << Num{e} << ' ' << Num{e - e0} << '\n';
+            s << Num{r[0]} << ' ' << Num{e} << ' ' << Num{e - e0} << ' ' << Num{kinetic} << ' ' << Num{e - kinetic} << '\n';
         }
         s << "EOD\n";
         output("energy.png", "pngcairo size 1200,900 enhanced font 'sans,11'");
@@ -740,7 +757,7 @@ struct Renderer {
                 s << "set title 'segment " << items[i].k << " (motion[" << items[i].seg->index << "], "
                   << (joint ? "joint move" : "path of the tip") << ")' font ',10'\n"
                   << "set xlabel " << (joint ? "'s: fraction of the joint move [1]'" : "'s: distance along the path [m]'") << "\n"
-                  << "set ylabel " << (joint ? "'ds/dt [1/s]'" : "'ds/dt [m/s]'") << "\nplot ";
+                  << "set ylabel " << (joint ? "'ds/dt [1/s]'" : "'ds/dt [m/s]'") << "\n" << (i == 1 ? "unset key\n" : "") << "plot ";
                 curves(i, i == 0);
                 s << "\n";
             }
@@ -772,6 +789,9 @@ struct Renderer {
               << "$both with filledcurves closed fs solid 1.0 noborder fc rgb '" << kBothFill << "' notitle, "
               << "$bound_righty with lines lw 1 lc rgb '" << kRightyLine << "' notitle, "
               << "$bound_lefty with lines lw 1 dt 2 lc rgb '" << kLeftyLine << "' notitle";
+            if (fills.both) s << ", keyentry with boxes fs solid 1.0 fc rgb '" << kBothFill << "' title 'both elbows reach'";
+            if (fills.righty_only) s << ", keyentry with boxes fs solid 1.0 fc rgb '" << kRightyFill << "' title 'righty only'";
+            if (fills.lefty_only) s << ", keyentry with boxes fs solid 1.0 fc rgb '" << kLeftyFill << "' title 'lefty only'";
             if (has_plan()) s << ", $plan using " << plan_col::x << ":" << plan_col::y << " with lines dt 2 lw 1.5 lc rgb '" << kJoint2 << "' title 'planned tip path'";
             const size_t upto = static_cast<size_t>(
                 std::upper_bound(rows.begin(), rows.end(), t, [](double v, const auto& row) { return v < row[0]; }) - rows.begin());
@@ -813,7 +833,7 @@ struct Renderer {
         outline_block(s, "$bound_lefty", regions.lefty);
         output(name, "pngcairo size 1500,760 enhanced font 'sans,11'");
         const double r = m.reach() * 1.08;
-        s << "set multiplot layout 1,2 title " << gp_title("manipulability |det J| = L_1 L_2 |sin theta_2| over the work envelope of " +
+        s << "set multiplot layout 1,2 title " << gp_quote("manipulability |det J| = L_1 L_2 |sin {/Symbol q}_2| over the work envelope of " +
                                                               envelope_title(m)) << "\n"
           << "set size ratio -1\nset xlabel 'x [m]'\nset ylabel 'y [m]'\nset xrange [" << Num{-r} << ":" << Num{r} << "]\nset yrange ["
           << Num{-r} << ":" << Num{r} << "]\nset grid front\nset key off\n"
