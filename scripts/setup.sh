@@ -7,7 +7,7 @@ build="${1:-$root/build}"; shift || true
 
 packages=(build-essential cmake pkg-config
           libeigen3-dev libsundials-dev libgnuplot-iostream-dev libboost-iostreams-dev
-          libboost-filesystem-dev libboost-system-dev
+          libboost-filesystem-dev libboost-system-dev libboost-dev
           libcli11-dev libyaml-cpp-dev libinih-dev gnuplot-nox
           libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev)
 

@@ -21,6 +21,7 @@ add_executable(scarasim_tests
   test_output_safety.cpp
   test_io.cpp
   test_workspace.cpp
+  test_plots.cpp
   test_batch.cpp
   test_control.cpp
   test_fuzz_corpus.cpp

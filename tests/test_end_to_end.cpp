@@ -204,8 +204,8 @@ TEST_F(EndToEnd, DemoWritesEveryOutput) {
     EXPECT_FALSE(plots.contains("reason"));
     const std::vector<std::string> files = plots.at("files").get<std::vector<std::string>>();
     EXPECT_EQ(std::set<std::string>(files.begin(), files.end()),
-              (std::set<std::string>{"arm.png", "envelope.png", "joints.png", "torques.png", "error.png"}));
-    EXPECT_EQ(files.size(), 5u);  // each once
+              (std::set<std::string>{"arm.png", "envelope.png", "joints.png", "torques.png", "tip_speed.png", "error.png"}));
+    EXPECT_EQ(files.size(), 6u);  // each once
 }
 
 TEST_F(EndToEnd, TimeOptimalCycleReportsMotorSizingAndDrawsThePhasePlane) {

@@ -234,17 +234,17 @@ TEST_F(OutputSafety, OutputsOfAnEarlierTaskAreRemovedButNotTheUsersFiles) {
     for (const char* f : {"arm.gif", "error.png", "plan.csv"}) ASSERT_TRUE(fs::exists(folder / f)) << f;
     ASSERT_EQ(scarasim("run " + quote(config("free_swing.yaml")) + " -q -o " + quote(folder.string())).code, 0);
     EXPECT_EQ(listing(folder), (std::set<std::string>{"sim.csv", "summary.json", "arm.png", "envelope.png", "joints.png",
-                                                      "torques.png", "notes.txt", "my.png", ".hidden", "sim.csv.bak",
-                                                      "results"}));
+                                                      "energy.png", "tip_speed.png", "notes.txt", "my.png", ".hidden",
+                                                      "sim.csv.bak", "results"}));
     Json summary;
     ASSERT_TRUE(parse_json_file(folder / "summary.json", summary));
     EXPECT_TRUE(is_summary(summary));
     EXPECT_EQ(summary.at("task"), "free_swing");
     EXPECT_EQ(summary.at("plots").at("status"), "ok");
-    // Exactly the plots of a free swing, and each of them is in the folder.
+    // Exactly the plots of a free swing (no torque acts: its energy, not torques), each in the folder.
     const std::vector<std::string> files = summary.at("plots").at("files").get<std::vector<std::string>>();
     EXPECT_EQ(std::set<std::string>(files.begin(), files.end()),
-              (std::set<std::string>{"arm.png", "envelope.png", "joints.png", "torques.png"}))
+              (std::set<std::string>{"arm.png", "envelope.png", "joints.png", "energy.png", "tip_speed.png"}))
         << summary.at("plots").dump();
     for (const std::string& f : files) EXPECT_TRUE(fs::exists(folder / f)) << f;
 }

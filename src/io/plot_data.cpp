@@ -80,7 +80,8 @@ AnimationTiming AnimationTiming::of(double duration, double speed) {
     a.speed = speed > 0.0 && std::isfinite(speed) ? speed : 1.0;
     const double shown = std::max(0.0, duration) / a.speed * 100.0;  // [1/100 s] the animation lasts
     a.delay_cs = std::max(4, static_cast<int>(std::ceil(shown / static_cast<double>(kMaxFrames - 1) - 1e-9)));
-    a.frames = static_cast<std::size_t>(std::llround(shown / a.delay_cs)) + 1;
+    // floor(shown / delay) + 1 frames: frames x delay exceeds the shown time by at most one delay.
+    a.frames = static_cast<std::size_t>(std::floor(shown / a.delay_cs + 1e-9)) + 1;
     a.frames = std::min(std::max<std::size_t>(a.frames, 2), kMaxFrames);
     return a;
 }

@@ -204,6 +204,8 @@ void sample_plan(const Trajectory& trajectory, const RobotModel& model, double r
         if (t >= end && !trajectory.segments().empty()) {
             row.sample = trajectory.sample_segment(trajectory.segments().size() - 1, trajectory.segments().back().duration());
             row.sample.t = t;
+            row.sample.qd += Vec2::Zero();  // -0 (a move of falling angle at rest) reads 0 (-0 + 0 = +0)
+            row.sample.xd += Vec2::Zero();
         } else {
             row.sample = trajectory.sample(t);
         }

@@ -59,7 +59,7 @@ struct PlotData {
 struct AnimationTiming {
     static constexpr std::size_t kMaxFrames = 400;
     std::size_t frames = 0;    ///< frame k shows t = duration k / (frames - 1)
-    int delay_cs = 4;          ///< [1/100 s] per frame; frames x delay = duration / speed within one frame
+    int delay_cs = 4;          ///< [1/100 s] per frame; duration / speed <= frames x delay < it + delay
     double speed = 1.0;        ///< played at `speed` times real time
     static AnimationTiming of(double duration, double speed);
 };
