@@ -18,6 +18,7 @@
 
 #include "binary_support.hpp"
 #include "json_support.hpp"
+#include "scarasim/sim/method_choice.hpp"
 #include "scarasim/io/task_file.hpp"
 
 namespace fs = std::filesystem;
@@ -174,9 +175,13 @@ TEST_F(EndToEnd, DemoWritesEveryOutput) {
 
     const Json& m = s.at("simulation");
     EXPECT_EQ(m.at("controller"), "computed_torque");
-    EXPECT_EQ(m.at("method"), "bdf");
+    EXPECT_EQ(m.at("method_setting"), "auto");
+    // auto: BDF exactly where the closed loop's fastest mode is stiff, and the reason says which.
+    const bool stiff = m.at("fastest_mode").get<double>() >= scarasim::kStiffMode;
+    EXPECT_EQ(m.at("method"), stiff ? "bdf" : "adams");
+    EXPECT_NE(m.at("method_reason").get<std::string>().find(stiff ? "stiff" : "not stiff"), std::string::npos);
     EXPECT_EQ(m.at("rtol"), 1e-8);
-    EXPECT_EQ(m.at("atol"), 1e-10);
+    EXPECT_EQ(m.at("atol"), 1e-10);  // as configs/demo.yaml sets it
     EXPECT_EQ(m.at("duration"), p.at("duration"));  // the plan's duration by default
     EXPECT_EQ(m.at("simulated_until").get<double>(), sim_csv.column("t").back());
     EXPECT_EQ(m.at("simulated_until"), m.at("duration"));
@@ -236,6 +241,25 @@ TEST_F(EndToEnd, TimeOptimalCycleReportsMotorSizingAndDrawsThePhasePlane) {
     const Result c = scarasim("check " + config("cycle_6kg.yaml"));
     EXPECT_EQ(c.code, 0);
     EXPECT_NE(c.out.find("motor sizing"), std::string::npos);
+}
+
+// configs/blended_path.yaml: a line, a tangent arc and a tangent line (blended), then a corner (a stop).
+TEST_F(EndToEnd, CheckAndSummaryNameTheBlendedJunctions) {
+    const Result c = scarasim("check " + config("blended_path.yaml"));
+    ASSERT_EQ(c.code, 0) << c.out;
+    EXPECT_NE(c.out.find("plan: blended junctions (no stop): motion[0] (line) -> motion[1] (arc); motion[1] (arc) -> "
+                         "motion[2] (line)\n"),
+              std::string::npos)
+        << c.out;
+    ASSERT_EQ(scarasim("run " + config("blended_path.yaml") + " --no-plots -q -o " + out("blended")).code, 0);
+    Json s;
+    ASSERT_TRUE(parse_json_file(dir / "blended" / "summary.json", s));
+    EXPECT_EQ(s.at("plan").at("blended"), Json::parse("[1, 2]"));
+    // Nothing blends in a task with corners only.
+    ASSERT_EQ(scarasim("run " + config("cycle_3kg.yaml") + " --no-plots -q -o " + out("corners")).code, 0);
+    ASSERT_TRUE(parse_json_file(dir / "corners" / "summary.json", s));
+    EXPECT_TRUE(s.at("plan").at("blended").empty());
+    EXPECT_EQ(scarasim("check " + config("cycle_3kg.yaml")).out.find("blended"), std::string::npos);
 }
 
 TEST_F(EndToEnd, AnimateAddsAGif) {
