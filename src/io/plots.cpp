@@ -42,6 +42,16 @@ std::string gp_quote(const std::string& s) {  // gnuplot single-quoted string
 // A title with user text (task names with '_' or '^'), shown literally rather than as enhanced text.
 std::string gp_title(const std::string& s) { return gp_quote(s) + " noenhanced"; }
 
+// A multiplot's title with an empty line under it: room for the segment labels above the first panel.
+std::string gp_multiplot_title(const std::string& text) {
+    std::string out = "\"";
+    for (char c : text) {
+        if (c == '"' || c == '\\') out += '\\';
+        out += c;
+    }
+    return out + "\\n\" noenhanced";
+}
+
 struct Num {
     double v;
 };
@@ -430,14 +440,24 @@ struct Renderer {
         for (const auto& pose : shown) spread = std::max(spread, (tip_position(*in.model, pose.second) - centre).norm());
         const bool around = shown.size() > 2 && (tip_position(*in.model, shown.front().second) -
                                                  tip_position(*in.model, shown.back().second)).norm() < spread;
+        // Poses with their tips at one place (a path there and back) share one label: "0.085, 0.381 s".
+        std::vector<std::pair<Vec2, std::string>> places;
         for (const auto& [t, q] : shown) {
             const ArmPose pose = forward_kinematics(*in.model, q);
             s << "0 0\n" << Num{pose.elbow.x()} << ' ' << Num{pose.elbow.y()} << '\n'
               << Num{pose.tip.x()} << ' ' << Num{pose.tip.y()} << "\n\n";
-            Vec2 away = around ? Vec2(pose.tip - centre) : pose.tip;
+            std::string when = seconds(t);
+            when.resize(when.size() - 2);  // without " s"
+            auto same = std::find_if(places.begin(), places.end(),
+                                     [&](const auto& p) { return (p.first - pose.tip).norm() < 0.03 * in.model->reach(); });
+            if (same != places.end()) same->second += ", " + when;
+            else places.emplace_back(pose.tip, when);
+        }
+        for (const auto& [tip, when] : places) {
+            Vec2 away = around ? Vec2(tip - centre) : tip;
             away = away.norm() > 1e-9 ? Vec2(away.normalized()) : Vec2(1.0, 0.0);
-            const Vec2 at = pose.tip + 0.045 * in.model->reach() * away;
-            labels << Num{at.x()} << ' ' << Num{at.y()} << " \"" << seconds(t) << "\"\n";
+            const Vec2 at = tip + 0.045 * in.model->reach() * away;
+            labels << Num{at.x()} << ' ' << Num{at.y()} << " \"" << when << " s\"\n";
         }
         s << "EOD\n$arm_labels << EOD\n" << labels.str() << "EOD\n";
         if (in.velocity_ellipses) ellipses_data();
@@ -598,7 +618,7 @@ struct Renderer {
     void joints() {
         if (!has_plan() && !has_sim()) return;
         output("joints.png", "pngcairo size 1200,1100 enhanced font 'sans,11'");
-        s << "set multiplot layout 3,1 title " << gp_title(in.title + ": joint motion") << "\n" << kTimeLayout
+        s << "set multiplot layout 3,1 title " << gp_multiplot_title(in.title + ": joint motion") << "\n" << kTimeLayout
           << "set grid\nset xlabel 't [s]'\n";
         time_range();
         const auto& p = in.model->parameters();
@@ -645,7 +665,7 @@ struct Renderer {
         output("energy.png", "pngcairo size 1200,900 enhanced font 'sans,11'");
         const std::string note = "max |E - E_0| = " + format_significant(drift, 3) + " J" +
                                  (e0 != 0.0 ? " (" + format_significant(drift / std::abs(e0), 3) + " of |E_0|)" : "");
-        s << "set multiplot layout 2,1 title " << gp_quote(in.title + ": energy, no torque applied; " + note) << " noenhanced\n"
+        s << "set multiplot layout 2,1 title " << gp_multiplot_title(in.title + ": energy, no torque applied; " + note) << "\n"
           << kTimeLayout << "set grid\nset xlabel 't [s]'\n";
         time_range();
         s << "set ylabel 'E = T + U [J]'\nplot $energy using 1:2 with lines lw 2 lc rgb '" << kJoint1 << "' title 'energy T + U'\n"
@@ -677,7 +697,7 @@ struct Renderer {
     void error() {
         if (!has_sim() || !has_plan()) return;
         output("error.png", "pngcairo size 1200,800 enhanced font 'sans,11'");
-        s << "set multiplot layout 2,1 title " << gp_title(in.title + ": tracking error (simulated - planned)") << "\n"
+        s << "set multiplot layout 2,1 title " << gp_multiplot_title(in.title + ": tracking error (simulated - planned)") << "\n"
           << kTimeLayout << "set grid\nset xlabel 't [s]'\n";
         time_range();
         time_marks(true);
@@ -729,7 +749,7 @@ struct Renderer {
         const size_t panels = normalised ? 1 : items.size();
         output("phase.png", "pngcairo size 1200," + std::to_string(std::min<size_t>(1400, 300 + 330 * panels)) +
                                 " enhanced font 'sans,11'");
-        s << "set multiplot layout " << panels << ",1 title " << gp_title(in.title + ": phase plane of the time-optimal segments")
+        s << "set multiplot layout " << panels << ",1 title " << gp_multiplot_title(in.title + ": phase plane of the time-optimal segments")
           << "\n" << kTimeLayout << "set grid\nset yrange [0:*]\nset offsets 0, 0, graph 0.1, 0\n"
           << "set palette defined (1 '" << kJoint1 << "', 2 '" << kRightyLine << "', 3 '#238b45')\nset cbrange [1:3]\nunset colorbox\n";
         auto curves = [&](size_t i, bool legend) {
