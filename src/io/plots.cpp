@@ -756,7 +756,7 @@ struct Renderer {
             const std::string d = "$phase" + std::to_string(i);
             auto title = [&](const char* t) { return legend ? std::string("title '") + t + "'" : std::string("notitle"); };
             s << d << " using 1:3 with lines lw 1.5 dt 2 lc rgb '" << kRightyLine << "' " << title("joint-velocity limit curve") << ", "
-              << d << " using 1:4 with lines lw 1.5 dt 4 lc rgb '" << kJoint1 << "' " << title("all limits (maximum velocity curve)") << ", "
+              << d << " using 1:4 with lines lw 1.5 dt 4 lc rgb '" << kJoint1 << "' " << title("torque and acceleration limit curve") << ", "
               << d << " using 1:5 with lines lw 1 lc rgb '#888888' " << title("controllable (can still stop)") << ", "
               << d << " using 1:2:6 with lines lw 3 lc palette notitle";
             if (legend)
