@@ -453,10 +453,22 @@ struct Renderer {
             if (same != places.end()) same->second += ", " + when;
             else places.emplace_back(pose.tip, when);
         }
+        // A label that would overlap one placed before moves further out (a label is about 0.13 x 0.04
+        // of the reach at this size).
+        std::vector<Vec2> placed;
+        const double reach = in.model->reach();
         for (const auto& [tip, when] : places) {
             Vec2 away = around ? Vec2(tip - centre) : tip;
             away = away.norm() > 1e-9 ? Vec2(away.normalized()) : Vec2(1.0, 0.0);
-            const Vec2 at = tip + 0.045 * in.model->reach() * away;
+            Vec2 at = tip + 0.045 * reach * away;
+            for (int tries = 0; tries < 6; ++tries) {
+                const bool clash = std::any_of(placed.begin(), placed.end(), [&](const Vec2& p) {
+                    return std::abs(p.x() - at.x()) < 0.13 * reach && std::abs(p.y() - at.y()) < 0.04 * reach;
+                });
+                if (!clash) break;
+                at += 0.045 * reach * away;
+            }
+            placed.push_back(at);
             labels << Num{at.x()} << ' ' << Num{at.y()} << " \"" << when << " s\"\n";
         }
         s << "EOD\n$arm_labels << EOD\n" << labels.str() << "EOD\n";
