@@ -376,7 +376,7 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     bool env_manipulability = false;
     auto* envelope = app.add_subcommand("envelope", "the work envelope: reachable area per elbow, plot and boundary CSV");
     env_robot.add_to(*envelope);
-    envelope->add_option("-o,--output", env_png, "PNG file (default envelope.png)");
+    envelope->add_option("-o,--output", env_png, "PNG file (default envelope.png, or manipulability.png with --manipulability)");
     envelope->add_option("--csv", env_csv, "CSV of the boundary curves: elbow,edge,q1,q2,x,y");
     envelope->add_flag("--manipulability", env_manipulability,
                        "the PNG shows |det J| over the reachable area, per elbow (default manipulability.png)");
