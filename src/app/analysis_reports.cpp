@@ -112,8 +112,8 @@ bool report_ik(std::ostream& out, const RobotModel& model, const Vec2& point, st
             .value("robot", model.parameters().name)
             .value("method", "closed_form")
             .numbers("point", vec(point))
-            .value("inner_radius", model.inner_radius())
-            .value("reach", model.reach())
+            .value("inner_radius", reach_radii(model).inner)
+            .value("reach", reach_radii(model).outer)
             .begin_array("solutions");
         for (const IkSolution& s : shown) {
             j.begin_object().value("elbow", to_string(s.elbow)).numbers("q", vec(s.q)).value("status", s.ok() ? "ok" : to_string(s.status));
@@ -124,7 +124,7 @@ bool report_ik(std::ostream& out, const RobotModel& model, const Vec2& point, st
         return any_ok;
     }
     out << "robot   " << model.parameters().name << "   point " << pair(point) << " m   reach "
-        << fixed(model.inner_radius()) << " .. " << fixed(model.reach()) << " m\n";
+        << fixed(reach_radii(model).inner) << " .. " << fixed(reach_radii(model).outer) << " m\n";
     for (const IkSolution& s : shown) {
         out << (s.elbow == Elbow::righty ? "righty  " : "lefty   ");
         if (s.status == IkStatus::beyond_reach || s.status == IkStatus::inside_inner_hole)
@@ -150,8 +150,8 @@ bool report_ik_numerical(std::ostream& out, const RobotModel& model, const Vec2&
             break;
         case NumericalIkStatus::beyond_reach:
         case NumericalIkStatus::inside_inner_hole:
-            detail = std::string("the point is ") + to_string(r.status) + " (reach " + fixed(model.inner_radius()) + " .. " +
-                     fixed(model.reach()) + " m): no solution; the pose nearest to it is shown";
+            detail = std::string("the point is ") + to_string(r.status) + " (reach " + fixed(reach_radii(model).inner) + " .. " +
+                     fixed(reach_radii(model).outer) + " m): no solution; the pose nearest to it is shown";
             break;
         case NumericalIkStatus::outside_joint_limit:
             detail = "the point is reachable only with a joint beyond its limit: no solution within the joint limits; "
@@ -207,7 +207,7 @@ bool report_ik_numerical(std::ostream& out, const RobotModel& model, const Vec2&
         return r.converged;
     }
     out << "robot        " << model.parameters().name << "   point " << pair(point) << " m   reach "
-        << fixed(model.inner_radius()) << " .. " << fixed(model.reach()) << " m\n"
+        << fixed(reach_radii(model).inner) << " .. " << fixed(reach_radii(model).outer) << " m\n"
         << "method       damped least squares dq = J^T (J J^T + lambda^2 I)^-1 (p - FK(q)), within the joint limits\n"
         << "from         " << pair(rad_to_deg(from)) << " deg\n";
     if (trace) {
@@ -349,10 +349,10 @@ void report_presets(std::ostream& out, ReportFormat format) {
     }
 }
 
-EnvelopeAreas envelope_areas(const EnvelopeGrid& grid) {
-    double area[4] = {0, 0, 0, 0};
-    for (unsigned char c : grid.cells) area[c & 3] += grid.step * grid.step;
-    return {area[3], area[1], area[2], grid.n};
+EnvelopeAreas envelope_areas(const RobotModel& model) {
+    const EnvelopeRegions regions = envelope_regions(model);
+    const double both = region_area(regions.both);
+    return {both, region_area(regions.righty) - both, region_area(regions.lefty) - both};
 }
 
 void report_envelope(std::ostream& out, const RobotModel& model, const EnvelopeAreas& areas, const std::string& png,
@@ -361,15 +361,14 @@ void report_envelope(std::ostream& out, const RobotModel& model, const EnvelopeA
         JsonWriter j(out);
         j.begin_object()
             .value("robot", model.parameters().name)
-            .value("inner_radius", model.inner_radius())
-            .value("reach", model.reach())
+            .value("inner_radius", reach_radii(model).inner)
+            .value("reach", reach_radii(model).outer)
             .begin_object("area")
             .value("both", areas.both)
             .value("righty_only", areas.righty_only)
             .value("lefty_only", areas.lefty_only)
             .value("total", areas.both + areas.righty_only + areas.lefty_only)
-            .end_object()
-            .value("grid", areas.grid);
+            .end_object();
         if (png.empty()) j.null("png");
         else j.value("png", png);
         if (csv.empty()) j.null("csv");
@@ -377,10 +376,11 @@ void report_envelope(std::ostream& out, const RobotModel& model, const EnvelopeA
         j.end_object();
         return;
     }
-    out << "robot " << model.parameters().name << ": reach " << fixed(model.inner_radius(), 6) << " .. "
-        << fixed(model.reach(), 6) << " m\n"
+    const ReachRadii radii = reach_radii(model);
+    out << "robot " << model.parameters().name << ": reach " << fixed(radii.inner, 6) << " .. " << fixed(radii.outer, 6)
+        << " m\n"
         << "reachable area: both elbows " << fixed(areas.both, 4) << " m^2, righty only " << fixed(areas.righty_only, 4)
-        << " m^2, lefty only " << fixed(areas.lefty_only, 4) << " m^2 (grid " << areas.grid << " x " << areas.grid << ")\n";
+        << " m^2, lefty only " << fixed(areas.lefty_only, 4) << " m^2 (polygons of the joint-limit boundary, 0.5 deg steps)\n";
 }
 
 void write_check_json(JsonWriter& j, const Task& task, const RunResult& result) {

@@ -113,7 +113,8 @@ int command_presets(bool json, std::ostream& out) {
     return 0;
 }
 
-int command_envelope(const RobotChoice& robot, const std::string& png, const std::string& csv, bool json, std::ostream& out) {
+int command_envelope(const RobotChoice& robot, const std::string& png, const std::string& csv, bool manipulability,
+                     bool json, std::ostream& out) {
     // "-" is standard output: the data alone goes there, the report to the error stream.
     if (png == "-" && csv == "-") throw InputError("--csv", "only one of -o and --csv can be '-' (standard output)");
     if (json && (png == "-" || csv == "-")) throw InputError("--json", "the JSON report goes to standard output: -o and --csv cannot be '-' with --json");
@@ -122,7 +123,7 @@ int command_envelope(const RobotChoice& robot, const std::string& png, const std
     if (!png.empty()) OutputTarget::of(png);
     std::ostream& report = png == "-" || csv == "-" ? std::cerr : out;
     const RobotModel model = robot.model();
-    const EnvelopeAreas areas = envelope_areas(compute_envelope(model, 401));
+    const EnvelopeAreas areas = envelope_areas(model);
     if (!json) report_envelope(report, model, areas, png, csv, ReportFormat::text);
     if (!csv.empty()) {
         CsvWriter w(csv, {"elbow", "edge", "q1", "q2", "x", "y"});
@@ -132,8 +133,12 @@ int command_envelope(const RobotChoice& robot, const std::string& png, const std
         w.commit();
         if (!json) report << "boundary curves: " << csv << "\n";
     }
+    if (manipulability && !json)
+        report << "manipulability: |det J| = L1 L2 |sin q2| from 0 (stretched, folded) to " << fixed(model.l1() * model.l2(), 6)
+               << " m^2 at q2 = +-90 deg\n";
     if (!png.empty()) {
-        render_envelope_plot(model, png);
+        if (manipulability) render_manipulability_plot(model, png);
+        else render_envelope_plot(model, png);
         if (!json) report << "plot: " << png << "\n";
     }
     if (json) report_envelope(out, model, areas, png, csv, ReportFormat::json);
@@ -484,11 +489,24 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     run->add_option("TASK", run_file, "task file (.yaml, .yml or .ini)")->required();
     run->add_option("-o,--output", run_options.output_dir, "output folder (default: output.dir, else out/<task name>)");
     run->add_flag("--no-plots", run_no_plots, "write no PNGs");
-    run->add_flag("--animate", run_options.animate, "also write arm.gif, an animation of the arm");
+    run->add_flag("--animate", run_options.animate, "also write arm.gif, an animation of the arm in real time");
+    std::string animate_speed;
+    run->add_option("--animate-speed", animate_speed,
+                    "arm.gif plays at this many times real time (> 0, at most 1000; implies --animate)");
+    run->add_flag("--velocity-ellipses", run_options.velocity_ellipses,
+                  "arm.png also draws the tip velocity ellipses J diag(qd_max) u, |u| = 1, at the poses it shows");
     run->add_flag("-q,--quiet", run_options.quiet, "print nothing but errors");
     run->callback([&] {
         action = [&] {
             run_options.plots = !run_no_plots;
+            if (run->count("--animate-speed")) {
+                run_options.animate_speed =
+                    strict_number("run --animate-speed", animate_speed, "a speed factor (a decimal number > 0, at most 1000)");
+                if (!(run_options.animate_speed > 0.0) || run_options.animate_speed > 1000.0)
+                    throw usage("run --animate-speed: '" + animate_speed +
+                                "' is not a speed factor; expected a decimal number > 0, at most 1000");
+                run_options.animate = true;
+            }
             return command_run(run_file, run_options, out, err);
         };
     });
@@ -502,16 +520,19 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
 
     RobotChoice env_robot;
     std::string env_png, env_csv;
-    bool env_json = false;
+    bool env_json = false, env_manipulability = false;
     auto* envelope = app.add_subcommand("envelope", "the work envelope: reachable area per elbow, plot and boundary CSV");
     env_robot.add_to(*envelope);
-    envelope->add_option("-o,--output", env_png, "PNG file (default envelope.png)");
+    envelope->add_option("-o,--output", env_png, "PNG file (default envelope.png, or manipulability.png with --manipulability)");
     envelope->add_option("--csv", env_csv, "CSV of the boundary curves: elbow,edge,q1,q2,x,y");
     envelope->add_flag("--json", env_json, "write the report as one JSON object (no PNG unless -o)");
+    envelope->add_flag("--manipulability", env_manipulability,
+                       "the PNG shows |det J| over the reachable area, per elbow (default manipulability.png)");
     envelope->callback([&] {
         action = [&] {
-            if (env_png.empty() && env_csv.empty() && !env_json) env_png = "envelope.png";
-            return command_envelope(env_robot, env_png, env_csv, env_json, out);
+            if (env_png.empty() && (env_manipulability || (env_csv.empty() && !env_json)))
+                env_png = env_manipulability ? "manipulability.png" : "envelope.png";
+            return command_envelope(env_robot, env_png, env_csv, env_manipulability, env_json, out);
         };
     });
 

@@ -45,12 +45,11 @@ void report_dynamics(std::ostream& out, const RobotModel& model, const Vec2& q, 
 /// presets: every preset's parameters (the default first).
 void report_presets(std::ostream& out, ReportFormat format);
 
-/// The reachable area of the envelope grid per elbow [m^2].
+/// The reachable area per elbow [m^2], from the envelope's polygons (envelope_regions).
 struct EnvelopeAreas {
     double both = 0.0, righty_only = 0.0, lefty_only = 0.0;
-    int grid = 0;  ///< cells per side
 };
-EnvelopeAreas envelope_areas(const EnvelopeGrid& grid);
+EnvelopeAreas envelope_areas(const RobotModel& model);
 
 /// envelope: reach, areas and the files written ("" for none).
 void report_envelope(std::ostream& out, const RobotModel& model, const EnvelopeAreas& areas, const std::string& png,
