@@ -12,6 +12,7 @@ option(SCARASIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanit
 option(SCARASIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SCARASIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SCARASIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only): the library with -fsanitize=fuzzer-no-link,address,undefined" OFF)
+option(SCARASIM_PYTHON "Build the Python module (pybind11) when pybind11, Python 3's headers and NumPy are found" ON)
 option(SCARASIM_STATIC_DEPS "Link SUNDIALS, yaml-cpp, inih, Boost and the C++ runtime statically where their archives exist, into a non-PIE executable (start-up: 4.5 -> 3.0 ms a run)" ON)
 
 # Sanitizer and fuzzing instrumentation must reach every translation unit alike; warnings are per target
@@ -69,6 +70,48 @@ if(SCARASIM_STATIC_DEPS)
   endif()
 endif()
 
+# The Python module (python/): a shared object, so the layer libraries it links are compiled as
+# position-independent code (with -fno-semantic-interposition, so that GCC still inlines and calls
+# the library's own functions directly: the CLI's code is what it was). Found: NumPy and pybind11.
+set(SCARASIM_PYTHON_FOUND OFF)
+if(SCARASIM_PYTHON)
+  # Debian's python3-numpy and pybind11 belong to the system interpreter: it is the default over
+  # another python3 first on PATH (pyenv, a virtualenv); -DPython3_EXECUTABLE=... picks another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python interpreter the module is built for")
+  endif()
+  find_package(Python3 3.7 COMPONENTS Interpreter Development.Module NumPy)
+  if(Python3_FOUND)
+    find_package(pybind11 2.6 CONFIG QUIET)
+  endif()
+  if(Python3_FOUND AND pybind11_FOUND)
+    set(SCARASIM_PYTHON_FOUND ON)
+    message(STATUS "Python module: building (Python ${Python3_VERSION} ${Python3_EXECUTABLE}, NumPy ${Python3_NumPy_VERSION}, pybind11 ${pybind11_VERSION})")
+  else()
+    message(STATUS "Python module: not built (needs python3-dev, python3-numpy, pybind11-dev: scripts/setup.sh installs them; "
+                   "another interpreter: -DPython3_EXECUTABLE=/usr/bin/python3)")
+  endif()
+endif()
+
+# The layers' private dependencies: SUNDIALS, and yaml-cpp, inih and Boost. Where static archives of them
+# are linked (SCARASIM_STATIC_DEPS), a shared object cannot take them (they are not position-
+# independent): a target with the property SCARASIM_SHARED_DEPS (the Python module) links the shared
+# libraries instead. The installed package's targets keep the static choice.
+set(SCARASIM_SIM_DEPS ${SCARASIM_SUNDIALS})
+set(SCARASIM_IO_DEPS ${SCARASIM_YAML_INI} Boost::iostreams Boost::filesystem Boost::system)
+if(SCARASIM_PYTHON_FOUND AND (SCARASIM_SUNDIALS STREQUAL "SUNDIALS::cvode_static" OR Boost_USE_STATIC_LIBS))
+  set(shared_boost "")
+  foreach(component iostreams filesystem system)
+    find_library(SCARASIM_BOOST_${component}_SHARED NAMES libboost_${component}.so)
+    list(APPEND shared_boost ${SCARASIM_BOOST_${component}_SHARED})
+  endforeach()
+  set(shared_io yaml-cpp PkgConfig::INIH ${shared_boost})
+  set(shared_sim SUNDIALS::cvode_shared)
+  set(is_shared "$<BOOL:$<TARGET_PROPERTY:SCARASIM_SHARED_DEPS>>")
+  set(SCARASIM_SIM_DEPS "$<IF:${is_shared},$<BUILD_INTERFACE:${shared_sim}>,${SCARASIM_SIM_DEPS}>")
+  set(SCARASIM_IO_DEPS "$<IF:${is_shared},$<BUILD_INTERFACE:${shared_io}>,${SCARASIM_IO_DEPS}>")
+endif()
+
 include(GNUInstallDirs)
 configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/scarasim/version.hpp @ONLY)
 find_package(Threads REQUIRED)
@@ -106,6 +149,10 @@ function(scarasim_layer name)
   target_include_directories(scarasim_${name} PUBLIC
     $<BUILD_INTERFACE:${SCARASIM_LAYER_ROOTS}/${name}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(scarasim_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} $<BUILD_INTERFACE:scarasim_warnings>)
+  if(SCARASIM_PYTHON_FOUND)
+    set_target_properties(scarasim_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    target_compile_options(scarasim_${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
+  endif()
 endfunction()
 
 scarasim_layer(core
@@ -125,13 +172,13 @@ scarasim_layer(sim
   SOURCES src/sim/cvode_integrator.cpp src/sim/small_dense_solver.cpp src/sim/small_vector_operations.cpp
           src/sim/controller.cpp src/sim/simulation.cpp
   PUBLIC scarasim_motion
-  PRIVATE ${SCARASIM_SUNDIALS})
+  PRIVATE "${SCARASIM_SIM_DEPS}")
 scarasim_layer(io
   SOURCES src/io/task.cpp src/io/input_file.cpp src/io/config_tree.cpp src/io/yaml_tree.cpp src/io/ini_tree.cpp
           src/io/ini_keys.cpp src/io/task_file.cpp src/io/output_files.cpp
           src/io/output_folder.cpp src/io/plot_data.cpp src/io/plots.cpp
   PUBLIC scarasim_sim
-  PRIVATE ${SCARASIM_YAML_INI} Boost::iostreams Boost::filesystem Boost::system)
+  PRIVATE "${SCARASIM_IO_DEPS}")
 target_include_directories(scarasim_io PRIVATE ${INIH_INCLUDE_DIRS})
 scarasim_layer(app
   SOURCES src/app/run.cpp src/app/run_outputs.cpp src/app/batch.cpp src/app/compare.cpp
@@ -175,6 +222,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/scarasimConfig.cmake ${CMAKE_CURRENT_B
 if(SCARASIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SCARASIM_PYTHON_FOUND)
+  add_subdirectory(python)
 endif()
 if(SCARASIM_BUILD_BENCH)
   add_subdirectory(bench)

@@ -20,12 +20,6 @@
 
 namespace scarasim {
 
-namespace {
-
-// About what a row of plan.csv and of sim.csv takes [bytes] (15 and 19 numbers of ~20 characters).
-constexpr double kPlanRowBytes = 300.0, kSimRowBytes = 380.0;
-
-// Refuses, before anything is written, an output of more rows than simulate.max_rows.
 void require_rows(const Task& task, const char* what, double rows, double bytes_per_row) {
     const double most = task.simulate.max_rows;
     if (rows <= most) return;
@@ -37,8 +31,6 @@ void require_rows(const Task& task, const char* what, double rows, double bytes_
                          " of CSV), more than simulate.max_rows = " + format_significant(most) +
                          "; lower simulate.rate or the duration, or raise simulate.max_rows");
 }
-
-}  // namespace
 
 TaskPlan plan_task(const Task& task, const RobotModel& model) {
     TaskPlan p;

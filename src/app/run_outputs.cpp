@@ -61,44 +61,54 @@ std::string fmt(double v, int digits) {
     return out.str();
 }
 
-PlanCsv::PlanCsv(const std::string& path, const RobotModel& model, size_t expected_rows)
-    : model_(model),
-      csv_(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j", "reachable"},
-           expected_rows) {}
+const std::vector<std::string>& plan_columns() {
+    static const std::vector<std::string> columns = {"t",  "q1",   "q2", "qd1", "qd2", "qdd1", "qdd2",     "tau1",
+                                                     "tau2", "x", "y",  "xd",  "yd",  "det_j", "reachable"};
+    return columns;
+}
 
-void PlanCsv::row(const PlanRow& r) {
+std::array<double, 15> plan_row_values(const PlanRow& r, const RobotModel& model) {
     constexpr double empty = std::numeric_limits<double>::quiet_NaN();
     const TrajectorySample& s = r.sample;
-    if (s.solvable) {
-        csv_.row({s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1], s.xd[0],
-                  s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0});
-    } else {
-        const Vec2 x = tip_position(model_, s.q);
-        csv_.row({s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0});
-    }
+    if (s.solvable)
+        return {s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1], s.xd[0],
+                s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0};
+    const Vec2 x = tip_position(model, s.q);
+    return {s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0};
+}
+
+PlanCsv::PlanCsv(const std::string& path, const RobotModel& model, size_t expected_rows)
+    : model_(model), csv_(path, plan_columns(), expected_rows) {}
+
+void PlanCsv::row(const PlanRow& r) {
+    const std::array<double, 15> values = plan_row_values(r, model_);
+    csv_.row(values.data(), values.size());
 }
 
 void PlanCsv::commit() { csv_.commit(); }
 
-namespace {
-std::vector<std::string> sim_columns(bool with_reference) {
-    std::vector<std::string> columns = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
-                                        "x", "y", "xd", "yd", "energy"};
-    if (with_reference) columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
-    return columns;
+const std::vector<std::string>& sim_columns(bool with_reference) {
+    static const std::vector<std::string> plain = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
+                                                   "x", "y",  "xd", "yd",  "energy"};
+    static const std::vector<std::string> referenced = [] {
+        std::vector<std::string> columns = plain;
+        columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
+        return columns;
+    }();
+    return with_reference ? referenced : plain;
 }
-}  // namespace
+
+std::array<double, 19> sim_row_values(const SimRow& r) {
+    return {r.t,      r.q[0],   r.q[1], r.qd[0],     r.qd[1],     r.qdd[0],    r.qdd[1],    r.tau[0], r.tau[1], r.x[0],
+            r.x[1],   r.xd[0],  r.xd[1], r.energy, r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy};
+}
 
 SimCsv::SimCsv(const std::string& path, bool with_reference, size_t expected_rows)
     : with_reference_(with_reference), csv_(path, sim_columns(with_reference), expected_rows) {}
 
 void SimCsv::row(const SimRow& r) {
-    if (with_reference_)
-        csv_.row({r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
-                  r.xd[1], r.energy, r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy});
-    else
-        csv_.row({r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
-                  r.xd[1], r.energy});
+    const std::array<double, 19> values = sim_row_values(r);
+    csv_.row(values.data(), with_reference_ ? 19 : 14);
 }
 
 void SimCsv::commit() { csv_.commit(); }

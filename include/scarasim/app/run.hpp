@@ -65,6 +65,12 @@ struct SimulationSetup {
 /// nothing to simulate for (no duration). `plan` must outlive the result (the controller follows it).
 SimulationSetup simulation_setup(const Task& task, const TaskPlan& plan);
 
+/// About what a row of plan.csv and of sim.csv takes [bytes] (15 and 19 numbers of ~20 characters).
+inline constexpr double kPlanRowBytes = 300.0, kSimRowBytes = 380.0;
+/// Refuses, before anything is written (or kept in memory), an output of more `rows` than
+/// simulate.max_rows: an InputError keyed simulate.max_rows with the expected size. `what`: "the plan".
+void require_rows(const Task& task, const char* what, double rows, double bytes_per_row);
+
 /// The output folder a task writes to.
 std::string output_dir_of(const Task& task, const std::string& override_dir);
 

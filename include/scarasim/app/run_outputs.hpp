@@ -3,6 +3,7 @@
 // (io/output_files); each throws OutputError when the file cannot be written.
 #pragma once
 
+#include <array>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -11,6 +12,18 @@
 #include "scarasim/io/output_files.hpp"
 
 namespace scarasim {
+
+/// plan.csv's columns: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,reachable.
+const std::vector<std::string>& plan_columns();
+/// The numbers of one plan.csv row in plan_columns()'s order (NaN: an empty cell), as PlanCsv writes them;
+/// also what the Python module's plan() returns, so that both give the same doubles.
+std::array<double, 15> plan_row_values(const PlanRow& row, const RobotModel& model);
+
+/// sim.csv's columns: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,energy and, with a planned reference,
+/// q1_ref,q2_ref,x_ref,y_ref,e_xy.
+const std::vector<std::string>& sim_columns(bool with_reference);
+/// The numbers of one sim.csv row in sim_columns(true)'s order; without a reference the first 14 are the row.
+std::array<double, 19> sim_row_values(const SimRow& row);
 
 /// plan.csv, row by row as the plan is sampled: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,
 /// reachable. x, y are FK of q on every row; where a path point is out of reach, q is the nearest pose
