@@ -74,7 +74,11 @@ endif()
 # position-independent code (with -fno-semantic-interposition, so that GCC still inlines and calls
 # the library's own functions directly: the CLI's code is what it was). Found: NumPy and pybind11.
 set(SCARASIM_PYTHON_FOUND OFF)
-if(SCARASIM_PYTHON)
+if(SCARASIM_PYTHON AND (SCARASIM_SANITIZE OR SCARASIM_FUZZ))
+  # An instrumented extension cannot be loaded by an uninstrumented python3 (the sanitizer runtime must
+  # come first), so the sanitizer and fuzzing builds leave the module out.
+  message(STATUS "Python module: not built with SCARASIM_SANITIZE or SCARASIM_FUZZ")
+elseif(SCARASIM_PYTHON)
   # Debian's python3-numpy and pybind11 belong to the system interpreter: it is the default over
   # another python3 first on PATH (pyenv, a virtualenv); -DPython3_EXECUTABLE=... picks another.
   if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)

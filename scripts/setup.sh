@@ -9,7 +9,8 @@ packages=(build-essential cmake pkg-config
           libeigen3-dev libsundials-dev libgnuplot-iostream-dev libboost-iostreams-dev
           libboost-filesystem-dev libboost-system-dev
           libcli11-dev libyaml-cpp-dev libinih-dev gnuplot-nox
-          libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev)
+          libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
+          pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib)
 
 missing=()
 for p in "${packages[@]}"; do
