@@ -82,9 +82,13 @@ RobotParameters parameters_from(const py::dict& kw) {
     }
     if (kw.contains("name")) p.name = py::str(kw["name"]).cast<std::string>();
     if (kw.contains("links")) {
+        if (!py::isinstance<py::sequence>(kw["links"]) || py::isinstance<py::str>(kw["links"]))
+            throw py::type_error("links must be a sequence of two mappings {length, com, mass, inertia} [m, m, kg, kg m^2]");
         py::sequence links = kw["links"].cast<py::sequence>();
         if (py::len(links) != 2) throw py::value_error("links must be two mappings (base to tip); got " + std::to_string(py::len(links)));
         for (size_t i = 0; i < 2; ++i) {
+            if (!py::isinstance<py::dict>(links[i]))
+                throw py::type_error("links[" + std::to_string(i) + "] must be a dict {length, com, mass, inertia}");
             py::dict link = links[i].cast<py::dict>();
             refuse_unknown(link, {"length", "com", "mass", "inertia"}, "links[" + std::to_string(i) + "]");
             Link& l = p.links[i];
@@ -113,6 +117,8 @@ RobotParameters parameters_from(const py::dict& kw) {
     optional_pair("max_acceleration", kRadS2, p.max_acceleration);
     optional_pair("max_torque", kNm, p.max_torque);
     if (kw.contains("friction")) {
+        if (!py::isinstance<py::dict>(kw["friction"]))
+            throw py::type_error("friction must be a dict {viscous, coulomb, smoothing} [N m s/rad, N m, rad/s]");
         py::dict f = kw["friction"].cast<py::dict>();
         refuse_unknown(f, {"viscous", "coulomb", "smoothing"}, "friction");
         if (f.contains("viscous")) p.friction.viscous = one_pair(f["viscous"], "friction['viscous']", "[N m s/rad]");

@@ -84,6 +84,12 @@ def test_robot_parameters_are_checked():
         scarasim.Robot(joint_limits=[1, 2])
     with pytest.raises(ValueError, match="payload is nan"):
         scarasim.Robot(payload=float("nan"))
+    with pytest.raises(TypeError, match="links must be a sequence of two mappings"):
+        scarasim.Robot(links=3)
+    with pytest.raises(TypeError, match=r"links\[0\] must be a dict"):
+        scarasim.Robot(links=[1, 2])
+    with pytest.raises(TypeError, match="friction must be a dict"):
+        scarasim.Robot(friction=[0, 0])
     with pytest.raises(TypeError, match="payload must be a real number"):
         scarasim.Robot(payload="heavy")
 

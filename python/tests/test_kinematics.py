@@ -143,9 +143,7 @@ def test_envelope_cells_are_what_ik_reaches():
     pts = np.stack([X.ravel(), Y.ravel()], axis=1)
     sol = robot.ik(pts)
     for e in ("righty", "lefty"):
-        agree = env[e].ravel() == sol[e]["ok"]
-        # Cells whose centre lies within 1e-9 of a boundary may go either way.
-        assert agree.mean() > 0.995, e
+        np.testing.assert_array_equal(env[e].ravel(), sol[e]["ok"], err_msg=e)
     assert env["righty"].any() and env["lefty"].any()
     curves = robot.envelope_boundary(samples=31)
     for c in curves:
