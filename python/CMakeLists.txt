@@ -3,7 +3,8 @@
 # `cmake --install` puts the package in <prefix>/${SCARASIM_PYTHON_INSTALL_DIR}.
 set(SCARASIM_PYTHON_PACKAGE ${PROJECT_BINARY_DIR}/python/scarasim)
 
-pybind11_add_module(scarasim_python MODULE
+# NO_EXTRAS: no link-time optimisation (the library it calls is not compiled for it: nothing to gain).
+pybind11_add_module(scarasim_python MODULE NO_EXTRAS
   src/module.cpp src/arrays.cpp src/bind_robot.cpp src/bind_task.cpp)
 set_target_properties(scarasim_python PROPERTIES
   OUTPUT_NAME _scarasim
