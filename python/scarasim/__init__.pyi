@@ -140,6 +140,8 @@ class Task:
         """Output rows per second [1/s]."""
     @property
     def controller(self) -> str: ...
+    def with_robot(self, robot: Robot) -> "Task":
+        """The same task with another robot, its motion checked against it."""
 
 def load_task(path: str) -> Task:
     """Reads and checks a task file (.yaml/.yml or .ini)."""

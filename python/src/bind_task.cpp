@@ -292,6 +292,17 @@ with .file, .line and .key. Verbs: scarasim.plan, simulate, check, run.)doc")
                                "Output rows per second of plan() and simulate() [1/s] (simulate.rate).")
         .def_property_readonly("controller", [](const Task& t) { return to_string(t.simulate.controller); },
                                "simulate.controller: none, feedforward, pd or computed_torque.")
+        .def(
+            "with_robot", [](const Task& t, const RobotModel& robot) {
+                auto copy = std::make_shared<Task>(t);
+                copy->robot = robot.parameters();
+                // What the reader checks of a motion list against its robot, placed in the task's file.
+                copy->in_file([&] { validate_motion(robot, copy->start, copy->motion); });
+                return copy;
+            },
+            py::arg("robot"),
+            "The same task with another robot (a scarasim.Robot), its motion checked against it as the task "
+            "reader does (scarasim.InputError placed in the task's file). For sweeps over payload, masses, limits.")
         .def("__repr__", [](const Task& t) { return "scarasim.Task(name='" + t.name + "', file='" + t.file + "')"; });
 
     m.def(

@@ -164,6 +164,27 @@ def test_run_writes_what_the_cli_writes(cli_runs, source_dir, tmp_path):
         scarasim.run(scarasim.load_task(str(source_dir / "configs/demo.yaml")), str(tmp_path / "file"))
 
 
+def test_with_robot_is_the_task_file_with_that_robot(source_dir):
+    text = (source_dir / "configs/cycle_3kg.yaml").read_text()
+    assert "payload: 3.0" in text
+    six = scarasim.Task.from_string(text.replace("payload: 3.0", "payload: 6.0"), file="six.yaml")
+    base = scarasim.Task.from_string(text, file="three.yaml")
+    robot = scarasim.Robot(**dict(base.robot.parameters, payload=6.0))
+    swapped = base.with_robot(robot)
+    assert swapped.robot.parameters["payload"] == 6.0 and base.robot.parameters["payload"] == 3.0
+    want, got = scarasim.plan(six), scarasim.plan(swapped)
+    for k in want:
+        np.testing.assert_array_equal(got[k], want[k], err_msg=k)
+    a, b = scarasim.simulate(six), scarasim.simulate(swapped)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+    # A time-optimal profile needs limits to be held to: a robot without any is refused, at the entry.
+    with pytest.raises(scarasim.InputError) as e:
+        base.with_robot(scarasim.Robot(max_velocity=None))
+    first = 1 + text.splitlines().index("  - {type: line, to: [0.40, 0.15], profile: time_optimal}")
+    assert e.value.file == "three.yaml" and e.value.line == first and e.value.key.startswith("motion[0]"), str(e.value)
+
+
 def test_robot_from_task(source_dir):
     r = scarasim.Robot.from_task(str(source_dir / "configs/free_swing.yaml"))
     np.testing.assert_array_equal(r.parameters["gravity"], [0, -9.81])
