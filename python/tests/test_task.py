@@ -136,6 +136,16 @@ def test_a_stopped_simulation_keeps_its_rows():
     np.testing.assert_array_equal(same["q2"], partial["q2"])
 
 
+def test_an_infeasible_plan_with_empty_cells_is_the_cli_plan_csv(binary, source_dir, tmp_path):
+    path = source_dir / "configs" / "unreachable.yaml"
+    code, _, _ = run_cli(binary, "run", path, "-o", tmp_path, "--no-plots", "-q")
+    assert code == 1
+    plan = scarasim.plan(scarasim.load_task(str(path)))
+    assert_table_is_csv(plan, tmp_path / "plan.csv")
+    assert np.isnan(plan["tau1"]).any() and (plan["reachable"] == 0).any()
+    assert not (tmp_path / "sim.csv").exists()
+
+
 def test_check_is_the_summary(cli_runs, source_dir):
     _, out, _ = cli_runs["configs/cycle_3kg.yaml"]
     summary = json.loads((out / "summary.json").read_text())["plan"]
