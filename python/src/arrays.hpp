@@ -58,6 +58,21 @@ void for_rows(py::ssize_t rows, Body&& body) {
     }
 }
 
+/// Called for each row of a long computation run without the GIL: every 4096 rows it takes the GIL
+/// and lets Python handle its signals, so that Ctrl-C (KeyboardInterrupt) stops a long plan or
+/// simulation; the exception then ends the computation (the row sinks may throw) and reaches Python.
+class InterruptCheck {
+public:
+    void operator()() {
+        if (++rows_ % 4096 != 0) return;
+        py::gil_scoped_acquire acquire;
+        if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
+
+private:
+    unsigned long rows_ = 0;
+};
+
 /// An optional (2,) argument of finite numbers as a Vec2 (ValueError/TypeError as pair_array).
 Vec2 one_pair(py::handle value, const char* name, const char* unit);
 

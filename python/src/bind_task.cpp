@@ -150,11 +150,13 @@ py::object simulate_verb(const Task& task, bool allow_failure) {
     const size_t count = with_reference ? 19 : 14;
     Columns columns(count, static_cast<size_t>(rows));
     SimulationResult result;
+    InterruptCheck interrupted;
     {
         py::gil_scoped_release release;
         result = simulate(model, setup.controller, setup.q0, setup.qd0, setup.options, [&](const SimRow& row) {
             const std::array<double, 19> values = sim_row_values(row);
             columns.add(values.data(), count);
+            interrupted();
         });
     }
     py::dict info = simulation_info(result, setup);
@@ -263,11 +265,13 @@ py::dict plan_report_dict(const PlanReport& report, const Task* task) {
 py::object plan_table(const Trajectory& trajectory, const RobotModel& model, double rate, py::dict info) {
     const TimeGrid grid(trajectory.duration(), rate);
     Columns columns(plan_columns().size(), static_cast<size_t>(grid.rows()));
+    InterruptCheck interrupted;
     {
         py::gil_scoped_release release;
         sample_plan(trajectory, model, rate, [&](const PlanRow& row) {
             const std::array<double, 15> values = plan_row_values(row, model);
             columns.add(values.data(), values.size());
+            interrupted();
         });
     }
     return make_table(columns.to_dict(plan_columns()), info);

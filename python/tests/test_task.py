@@ -248,3 +248,18 @@ def test_the_gil_is_released_during_long_work():
     gaps = np.diff(stamps)
     assert len(stamps) > 1000
     assert gaps.max() < 0.5 * call["duration"], (gaps.max(), call["duration"])
+
+
+def test_ctrl_c_stops_a_long_simulation():
+    """KeyboardInterrupt (here from another thread, as Ctrl-C would) ends a long simulation early."""
+    import _thread
+    task = scarasim.Task.from_string("name: long\nstart: {q: [0, 90]}\nrobot: {gravity: [0, -9.81], joint_limits: "
+                                     "[[-36000, 36000], [-36000, 36000]]}\n"
+                                     "simulate: {controller: none, duration: 2000, rate: 1000, method: adams}\n")
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    t = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        scarasim.simulate(task)
+    timer.cancel()
+    assert time.perf_counter() - t < 30
