@@ -118,7 +118,7 @@ class Robot:
     def envelope_boundary(self, samples: int = ...) -> List[Dict[str, Any]]:
         """[{'elbow', 'edge', 'q' [rad], 'points' [m]}]."""
     def time_optimal(self, points: ArrayLike, elbow: ElbowName = ..., corner_radius: float = ..., grid: int = ...,
-                     rate: float = ...) -> Table:
+                     rate: float = ..., start_speed: Optional[float] = ..., end_speed: Optional[float] = ...) -> Table:
         """The time-optimal motion along a path through points [m], keyed as plan.csv."""
 
 class Task:

@@ -3,6 +3,7 @@
 // number is computed by the library's one-pose functions, called per row here.
 #include <pybind11/stl.h>
 
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -347,7 +348,8 @@ py::dict phase_dict(const TimeOptimalProfile& profile) {
 }
 
 py::object time_optimal(const RobotModel& model, py::handle points_in, const std::string& elbow_name,
-                        double corner_radius, int grid, double rate) {
+                        double corner_radius, int grid, double rate, std::optional<double> start_speed,
+                        std::optional<double> end_speed) {
     const PairArray points = pair_array(points_in, "points", kM);
     if (points.single || points.rows < 2) throw py::value_error("points must have shape (k, 2) with k >= 2: the path's start and the points after it [m]");
     if (!(grid >= 2 && grid <= 100000)) throw py::value_error("grid must be within [2, 100000]; got " + std::to_string(grid));
@@ -361,6 +363,11 @@ py::object time_optimal(const RobotModel& model, py::handle points_in, const std
     m.profile = ProfileKind::time_optimal;
     m.grid = grid;
     m.to.elbow = elbow;
+    for (const auto& [speed, name] : {std::pair{&start_speed, "start_speed"}, {&end_speed, "end_speed"}})
+        if (*speed && !(**speed >= 0.0 && std::isfinite(**speed)))
+            throw py::value_error(std::string(name) + " must be a finite number >= 0 [m/s]");
+    m.start_speed = start_speed;
+    m.end_speed = end_speed;
     if (points.rows == 2) {
         m.type = MotionType::line;
         m.to.xy = points.at(1);
@@ -565,13 +572,14 @@ the cell's centre is reachable in that elbow within the joint limits) and 'step'
 2: q2 at its outer bound, 3: q2 at its inner bound), 'q' [rad] and 'points' [m], shape (samples, 2).)doc")
         .def("time_optimal", &time_optimal, py::arg("points"), py::arg("elbow") = "righty",
              py::arg("corner_radius") = 0.0, py::arg("grid") = 1000, py::arg("rate") = 1000.0,
+             py::arg("start_speed") = py::none(), py::arg("end_speed") = py::none(),
              R"doc(The time-optimal motion of the tip along a path under this robot's velocity, acceleration and
 torque limits (TOPP-RA; the robot must have them: max_velocity, max_acceleration, max_torque).
 
 points: (k, 2) [m], the path's start and the points after it (k = 2: a straight line; more: a
 polyline, its corners blended by circular fillets of corner_radius [m], or stopped at when 0);
 elbow: the configuration held along it; grid: intervals of the path grid; rate: output rows per
-second. Returns a scarasim.Table keyed as plan.csv (t, q1, ..., reachable), with .info holding the
+second; start_speed, end_speed: the tip's path speed asked at the ends [m/s] (default: at rest). Returns a scarasim.Table keyed as plan.csv (t, q1, ..., reachable), with .info holding the
 plan's report (duration [s], feasible, metrics, violations) and 'phase': one dict per segment
 (s [m], sd [m/s], the limit curves sd_velocity, sd_dynamic, sd_controllable, the binding limit).
 Raises scarasim.TaskFailure when no motion along the path satisfies the limits.)doc");

@@ -72,9 +72,12 @@ TaskFormat format_named(const std::string& name) {
 py::dict simulation_info(const SimulationResult& s, const SimulationSetup& setup) {
     py::dict d;
     d["controller"] = to_string(setup.controller.kind());
-    d["method"] = to_string(setup.options.method);
+    d["method"] = to_string(s.method.method);
+    d["method_setting"] = to_string(s.method.setting);
+    d["method_reason"] = s.method.reason;
+    d["fastest_mode"] = s.method.fastest_mode;
     d["rtol"] = setup.options.rtol;
-    d["atol"] = setup.options.atol;
+    d["atol"] = absolute_tolerance(setup.options);
     d["duration"] = setup.options.duration;
     d["simulated_until"] = s.last_time;
     d["rows"] = s.row_count;
