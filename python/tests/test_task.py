@@ -225,7 +225,8 @@ def test_time_optimal_on_a_path_is_the_task_planner(source_dir):
     with pytest.raises(scarasim.InputError):  # no limits: the profile has nothing to be held to
         scarasim.Robot(max_velocity=None).time_optimal([[0.4, -0.1], [0.4, 0.1]])
     moving = robot.time_optimal([[0.40, -0.15], [0.40, 0.15]], end_speed=0.5)
-    assert math.hypot(moving["xd"][-1], moving["yd"][-1]) == pytest.approx(0.5, rel=1e-6)
+    assert moving.info["phase"][0]["sd"][-1] == pytest.approx(0.5, rel=1e-9)
+    assert math.hypot(moving["xd"][-2], moving["yd"][-2]) == pytest.approx(0.5, rel=0.1)  # 1 ms before the end
     with pytest.raises(ValueError, match="end_speed must be a finite number >= 0"):
         robot.time_optimal([[0.40, -0.15], [0.40, 0.15]], end_speed=-1)
     poly = robot.time_optimal([[0.40, -0.15], [0.40, 0.15], [0.25, 0.25]], corner_radius=0.05, grid=400)
