@@ -171,7 +171,7 @@ Elbow elbow_named(const std::string& name) {
 
 // f(q) -> Vec2 per row.
 template <typename F>
-DoubleArray map_pairs(const PairArray& a, bool single, py::ssize_t rows, F f) {
+DoubleArray map_pairs(bool single, py::ssize_t rows, F f) {
     DoubleArray out = new_pairs(rows, single);
     double* o = out.mutable_data();
     for_rows(rows, [&](py::ssize_t i) {
@@ -179,7 +179,6 @@ DoubleArray map_pairs(const PairArray& a, bool single, py::ssize_t rows, F f) {
         o[2 * i] = v[0];
         o[2 * i + 1] = v[1];
     });
-    (void)a;
     return out;
 }
 
@@ -483,7 +482,7 @@ elbow='both' (default): {'righty': {...}, 'lefty': {...}}.)doc")
             "tip_velocity", [](const RobotModel& r, py::handle q_in, py::handle qd_in) {
                 const PairArray q = pair_array(q_in, "q", kRad), qd = pair_array(qd_in, "qd", kRadS);
                 const auto [rows, single] = common_rows({{&q, "q"}, {&qd, "qd"}});
-                return map_pairs(q, single, rows, [&](py::ssize_t i) { return tip_velocity(r, q.at(i), qd.at(i)); });
+                return map_pairs(single, rows, [&](py::ssize_t i) { return tip_velocity(r, q.at(i), qd.at(i)); });
             },
             py::arg("q"), py::arg("qd"), "Tip velocity xd = J(q) qd [m/s] from q [rad] and qd [rad/s].")
         .def(
@@ -499,7 +498,7 @@ M22 = I2 + m2 lg2^2 (link 2 with the payload at the tip).)doc")
             "coriolis", [](const RobotModel& r, py::handle q_in, py::handle qd_in) {
                 const PairArray q = pair_array(q_in, "q", kRad), qd = pair_array(qd_in, "qd", kRadS);
                 const auto [rows, single] = common_rows({{&q, "q"}, {&qd, "qd"}});
-                return map_pairs(q, single, rows, [&](py::ssize_t i) { return coriolis_vector(r, q.at(i), qd.at(i)); });
+                return map_pairs(single, rows, [&](py::ssize_t i) { return coriolis_vector(r, q.at(i), qd.at(i)); });
             },
             py::arg("q"), py::arg("qd"),
             "Coriolis and centrifugal torques b(q, qd) = [-h qd2 (2 qd1 + qd2), h qd1^2] [N m], h = m2 L1 lg2 sin q2.")
@@ -513,13 +512,13 @@ M22 = I2 + m2 lg2^2 (link 2 with the payload at the tip).)doc")
         .def(
             "gravity", [](const RobotModel& r, py::handle q_in) {
                 const PairArray q = pair_array(q_in, "q", kRad);
-                return map_pairs(q, q.single, q.rows, [&](py::ssize_t i) { return gravity_torque(r, q.at(i)); });
+                return map_pairs(q.single, q.rows, [&](py::ssize_t i) { return gravity_torque(r, q.at(i)); });
             },
             py::arg("q"), "Gravity torques g(q) = -sum_k m_k J_com_k(q)^T g_vec [N m] (zero for a horizontal SCARA).")
         .def(
             "friction", [](const RobotModel& r, py::handle qd_in) {
                 const PairArray qd = pair_array(qd_in, "qd", kRadS);
-                return map_pairs(qd, qd.single, qd.rows, [&](py::ssize_t i) { return friction_torque(r, qd.at(i)); });
+                return map_pairs(qd.single, qd.rows, [&](py::ssize_t i) { return friction_torque(r, qd.at(i)); });
             },
             py::arg("qd"), "Joint friction tau_f = viscous qd + coulomb tanh(qd / smoothing) [N m], qd [rad/s].")
         .def(
@@ -527,7 +526,7 @@ M22 = I2 + m2 lg2^2 (link 2 with the payload at the tip).)doc")
                 const PairArray q = pair_array(q_in, "q", kRad), qd = pair_array(qd_in, "qd", kRadS),
                                 qdd = pair_array(qdd_in, "qdd", kRadS2);
                 const auto [rows, single] = common_rows({{&q, "q"}, {&qd, "qd"}, {&qdd, "qdd"}});
-                return map_pairs(q, single, rows,
+                return map_pairs(single, rows,
                                  [&](py::ssize_t i) { return inverse_dynamics(r, q.at(i), qd.at(i), qdd.at(i)); });
             },
             py::arg("q"), py::arg("qd"), py::arg("qdd"),
@@ -538,7 +537,7 @@ M22 = I2 + m2 lg2^2 (link 2 with the payload at the tip).)doc")
                 const PairArray q = pair_array(q_in, "q", kRad), qd = pair_array(qd_in, "qd", kRadS),
                                 tau = pair_array(tau_in, "tau", kNm);
                 const auto [rows, single] = common_rows({{&q, "q"}, {&qd, "qd"}, {&tau, "tau"}});
-                return map_pairs(q, single, rows,
+                return map_pairs(single, rows,
                                  [&](py::ssize_t i) { return forward_dynamics(r, q.at(i), qd.at(i), tau.at(i)); });
             },
             py::arg("q"), py::arg("qd"), py::arg("tau"),
@@ -591,7 +590,6 @@ Raises scarasim.TaskFailure when no motion along the path satisfies the limits.)
             return d;
         },
         "The robot presets: {name: description}; the first is the default.");
-    (void)kM;
 }
 
 }  // namespace scarasim::python

@@ -148,3 +148,33 @@ def test_envelope_cells_are_what_ik_reaches():
     curves = robot.envelope_boundary(samples=31)
     for c in curves:
         np.testing.assert_array_equal(c["points"], robot.fk(c["q"]))
+
+
+def test_fk_and_ik_agree_with_the_cli(binary):
+    """`scarasim fk` and `scarasim ik` print 10 significant digits: the module agrees to them."""
+    import re
+    from conftest import run_cli
+    number = r"(-?[0-9.e+-]+)"
+    for preset, q in [("irb910sc-0.55", (0.5, 0.6)), ("irb910sc-0.45", (-1.2, 2.0)), ("irb910sc-0.65", (2.0, -0.3))]:
+        code, out, _ = run_cli(binary, "fk", q[0], q[1], "--rad", "--robot", preset)
+        assert code == 0
+        robot = scarasim.Robot.preset(preset)
+        tip, elbow = robot.fk(np.array(q), elbow=True)
+        got = re.search(r"tip\s+\(%s, %s\) m" % (number, number), out).groups()
+        np.testing.assert_allclose(tip, [float(g) for g in got], rtol=1e-9, atol=1e-10)
+        got = re.search(r"elbow\s+\(%s, %s\) m" % (number, number), out).groups()
+        np.testing.assert_allclose(elbow, [float(g) for g in got], rtol=1e-9, atol=1e-10)
+        det = float(re.search(r"det J\s+%s" % number, out).group(1))
+        assert robot.jacobian_determinant(np.array(q)) == pytest.approx(det, rel=1e-9)
+        xy = tip * 0.9
+        code, out, _ = run_cli(binary, "ik", xy[0], xy[1], "--robot", preset)
+        sol = robot.ik(xy)
+        for e in ("righty", "lefty"):
+            m = re.search(r"%s\s+q = \(%s, %s\) deg\s+ok" % (e, number, number), out)
+            if sol[e]["ok"]:
+                np.testing.assert_allclose(np.degrees(sol[e]["q"]), [float(g) for g in m.groups()], rtol=1e-9, atol=1e-8)
+            else:
+                assert m is None
+    code, out, _ = run_cli(binary, "ik", 0.6, 0.1, "--elbow", "righty")
+    assert code == 1 and "beyond reach" in out
+    assert scarasim.Robot.preset("irb910sc-0.55").ik([0.6, 0.1], elbow="righty")["status"] == "beyond reach"
