@@ -5,8 +5,8 @@ y = L1 sin t1 + L2 sin(t1 + t2), vectorised over arrays), and against the per-po
 source's scripts (math.cos, math.sin one pose at a time).
 
 Usage: PYTHONPATH=build/python bench/bench_python_fk.py [--poses N] [--repeats R] [--no-loop]
-Prints one JSON object: the median and minimum wall time of each [ms], and the largest difference
-between scarasim's and numpy's tips [m]."""
+Prints one JSON object: the median and minimum wall time and the median CPU time of each [ms], and the
+largest difference between scarasim's and numpy's tips [m]."""
 import argparse
 import json
 import math
@@ -33,12 +33,15 @@ def loop_fk(L1, L2, q):
 
 
 def timed(f, repeats):
-    times = []
+    """Wall and CPU time of this thread (the CPU time does not count waiting for a core on a busy machine)."""
+    wall, cpu = [], []
     for _ in range(repeats):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.thread_time()
         f()
-        times.append((time.perf_counter() - t) * 1e3)
-    return {"median_ms": round(statistics.median(times), 2), "min_ms": round(min(times), 2), "repeats": repeats}
+        cpu.append((time.thread_time() - c) * 1e3)
+        wall.append((time.perf_counter() - t) * 1e3)
+    return {"median_ms": round(statistics.median(wall), 2), "min_ms": round(min(wall), 2),
+            "cpu_median_ms": round(statistics.median(cpu), 2), "repeats": repeats}
 
 
 def main():
@@ -60,6 +63,7 @@ def main():
         result["python_loop"] = timed(lambda: loop_fk(L1, L2, q), 3)
     result["max_difference_m"] = float(np.abs(robot.fk(q) - numpy_fk(L1, L2, q)).max())
     result["speed_up_vs_numpy"] = round(result["numpy_vectorised"]["median_ms"] / result["scarasim_fk"]["median_ms"], 2)
+    result["cpu_speed_up_vs_numpy"] = round(result["numpy_vectorised"]["cpu_median_ms"] / result["scarasim_fk"]["cpu_median_ms"], 2)
     print(json.dumps(result, indent=1))
 
 
