@@ -1,4 +1,5 @@
 # Type stubs of scarasim (the package and its compiled part). Units: SI and radians throughout.
+import os
 from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union, overload
 
 import numpy as np
@@ -56,7 +57,7 @@ class Robot:
     def preset(name: str) -> "Robot":
         """The robot of a preset ('irb910sc-0.45', 'irb910sc-0.55', 'irb910sc-0.65')."""
     @staticmethod
-    def from_task(path: str) -> "Robot":
+    def from_task(path: Union[str, "os.PathLike[str]"]) -> "Robot":
         """The robot of a task file."""
     @property
     def parameters(self) -> Dict[str, Any]:
@@ -143,7 +144,7 @@ class Task:
     def with_robot(self, robot: Robot) -> "Task":
         """The same task with another robot, its motion checked against it."""
 
-def load_task(path: str) -> Task:
+def load_task(path: Union[str, "os.PathLike[str]"]) -> Task:
     """Reads and checks a task file (.yaml/.yml or .ini)."""
 def plan(task: Task) -> Table:
     """plan.csv's columns, bitwise the CLI's."""
@@ -151,7 +152,7 @@ def simulate(task: Task, allow_failure: bool = ...) -> Table:
     """sim.csv's columns, bitwise the CLI's."""
 def check(task: Task) -> Dict[str, Any]:
     """The feasibility report (`scarasim check`)."""
-def run(task: Task, out_dir: Optional[str] = ..., plots: bool = ..., animate: bool = ...) -> Dict[str, Any]:
+def run(task: Task, out_dir: Union[None, str, "os.PathLike[str]"] = ..., plots: bool = ..., animate: bool = ...) -> Dict[str, Any]:
     """`scarasim run`: writes the outputs; returns status, exit_code, error, output_dir, plots, report."""
 def presets() -> Dict[str, str]:
     """{preset name: description}; the first is the default."""

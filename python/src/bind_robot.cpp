@@ -432,11 +432,14 @@ Bad parameters raise scarasim.InputError naming the field (key "robot.links[1].m
             },
             py::arg("name"), "The robot of a preset ('irb910sc-0.45', 'irb910sc-0.55', 'irb910sc-0.65'); see scarasim.presets().")
         .def_static(
-            "from_task", [](const std::string& path) {
+            "from_task", [](py::handle path_in) {
+                const std::string path = path_argument(path_in, "path");
                 py::gil_scoped_release release;
                 return std::make_shared<RobotModel>(load_task(path).robot);
             },
             py::arg("path"), "The robot of a task file (.yaml/.yml or .ini); its errors are scarasim.InputError with file and line.")
+        .def(py::pickle([](const RobotModel& r) { return parameters_dict(r.parameters()); },
+                        [](py::dict state) { return std::make_shared<RobotModel>(parameters_from(state)); }))
         .def_property_readonly("parameters", [](const RobotModel& r) { return parameters_dict(r.parameters()); },
                                "The parameters as Robot(**parameters) takes them (SI, rad): Robot(**r.parameters) is r.")
         .def_property_readonly("name", [](const RobotModel& r) { return r.parameters().name; }, "Preset name or 'custom'.")

@@ -195,10 +195,10 @@ py::dict check_verb(const Task& task) {
     return d;
 }
 
-py::dict run_verb(const Task& task, const std::optional<std::string>& out_dir, bool plots, bool animate) {
+py::dict run_verb(const Task& task, py::handle out_dir, bool plots, bool animate) {
     std::ostringstream log, warnings;
     RunOptions options;
-    options.output_dir = out_dir.value_or("");
+    options.output_dir = out_dir.is_none() ? std::string() : path_argument(out_dir, "out_dir");
     options.plots = plots;
     options.animate = animate;
     options.quiet = false;
@@ -313,7 +313,8 @@ with .file, .line and .key. Verbs: scarasim.plan, simulate, check, run.)doc")
         .def("__repr__", [](const Task& t) { return "scarasim.Task(name='" + t.name + "', file='" + t.file + "')"; });
 
     m.def(
-        "load_task", [](const std::string& path) {
+        "load_task", [](py::handle path_in) {
+            const std::string path = path_argument(path_in, "path");
             py::gil_scoped_release release;
             return std::make_shared<Task>(load_task(path));
         },

@@ -28,6 +28,16 @@ py::object make_table(py::dict columns, py::dict info) {
     return table;
 }
 
+std::string path_argument(py::handle value, const char* name) {
+    if (py::isinstance<py::str>(value)) return value.cast<std::string>();
+    if (py::hasattr(value, "__fspath__")) {
+        py::object path = py::module_::import("os").attr("fspath")(value);
+        if (py::isinstance<py::str>(path)) return path.cast<std::string>();
+    }
+    throw py::type_error(std::string(name) + " must be a str or a path (os.PathLike); got " +
+                         py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+}
+
 void raise(const py::object& exception) {
     PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(exception.ptr())), exception.ptr());
     throw py::error_already_set();

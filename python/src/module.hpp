@@ -38,6 +38,9 @@ py::dict plan_report_dict(const PlanReport& report, const Task* task);
 /// a scarasim.Table with `info`.
 py::object plan_table(const Trajectory& trajectory, const RobotModel& model, double rate, py::dict info);
 
+/// A path argument: a str or an os.PathLike (pathlib.Path); TypeError otherwise.
+std::string path_argument(py::handle value, const char* name);
+
 /// Raises `exception` (an instance) as the current Python error.
 [[noreturn]] void raise(const py::object& exception);
 

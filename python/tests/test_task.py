@@ -195,8 +195,22 @@ def test_with_robot_is_the_task_file_with_that_robot(source_dir):
     assert e.value.file == "three.yaml" and e.value.line == first and e.value.key.startswith("motion[0]"), str(e.value)
 
 
+def test_paths_and_pickling(source_dir, tmp_path):
+    import pickle
+    task = scarasim.load_task(source_dir / "configs/demo.yaml")  # a pathlib.Path
+    assert task.file == str(source_dir / "configs/demo.yaml")
+    assert scarasim.run(task, tmp_path / "d", plots=False)["exit_code"] == 0
+    with pytest.raises(TypeError, match="path must be a str or a path"):
+        scarasim.load_task(3)
+    robot = scarasim.Robot(preset="irb910sc-0.65", payload=2.0, friction={"viscous": [0.1, 0.2]})
+    again = pickle.loads(pickle.dumps(robot))  # e.g. to multiprocessing workers
+    q = np.random.default_rng(5).uniform(-2, 2, size=(20, 2))
+    np.testing.assert_array_equal(again.inverse_dynamics(q, q, q), robot.inverse_dynamics(q, q, q))
+    assert again.name == robot.name
+
+
 def test_robot_from_task(source_dir):
-    r = scarasim.Robot.from_task(str(source_dir / "configs/free_swing.yaml"))
+    r = scarasim.Robot.from_task(source_dir / "configs/free_swing.yaml")
     np.testing.assert_array_equal(r.parameters["gravity"], [0, -9.81])
     assert r.parameters["links"][0]["inertia"] == 0.03
     np.testing.assert_allclose(r.q_max, np.radians([36000, 36000]))
