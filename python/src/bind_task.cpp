@@ -190,6 +190,7 @@ py::dict check_verb(const Task& task) {
         d["feasible"] = true;
         d["metrics"] = py::none();
         d["violations"] = py::list();
+        d["blended"] = py::list();
     }
     d["report"] = log.str();
     return d;
@@ -262,6 +263,7 @@ py::dict plan_report_dict(const PlanReport& report, const Task* task) {
         violations.append(e);
     }
     d["violations"] = violations;
+    d["blended"] = report.blended;  // motion entries that start without stopping (blended junctions)
     return d;
 }
 

@@ -14,7 +14,7 @@ from conftest import assert_table_is_csv, read_csv_text, run_cli
 
 TASKS = ["configs/demo.yaml", "configs/demo.ini", "configs/free_swing.yaml", "configs/rectangle.yaml",
          "configs/circle.yaml", "configs/bezier.yaml", "configs/cycle_3kg.yaml", "configs/pick_and_place.yaml",
-         "tests/golden/two_lines_pd.yaml", "tests/golden/rectangle_feedforward.yaml"]
+         "configs/blended_path.yaml", "tests/golden/two_lines_pd.yaml", "tests/golden/rectangle_feedforward.yaml"]
 
 
 @pytest.fixture(scope="module")
@@ -157,6 +157,7 @@ def test_check_is_the_summary(cli_runs, source_dir):
     for key in ["peak_qd", "peak_qdd", "peak_tau", "rms_tau", "peak_power", "energy"]:
         assert list(m[key]) == summary[key], key
     assert "motor sizing" in report["report"]
+    assert report["blended"] == summary["blended"]
 
 
 def test_run_writes_what_the_cli_writes(cli_runs, source_dir, tmp_path):
