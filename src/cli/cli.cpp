@@ -134,7 +134,7 @@ int command_envelope(const RobotChoice& robot, const std::string& png, const std
         if (!json) report << "boundary curves: " << csv << "\n";
     }
     if (manipulability && !json)
-        report << "manipulability: |det J| = L1 L2 |sin q2| from 0 (stretched, folded) to " << fixed(model.l1() * model.l2(), 6)
+        report << "manipulability: |det J| = L1 L2 |sin q2| from 0 (stretched, folded) to " << format_significant(model.l1() * model.l2(), 6)
                << " m^2 at q2 = +-90 deg\n";
     if (!png.empty()) {
         if (manipulability) render_manipulability_plot(model, png);
