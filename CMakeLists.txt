@@ -153,6 +153,11 @@ function(scarasim_layer name)
   target_include_directories(scarasim_${name} PUBLIC
     $<BUILD_INTERFACE:${SCARASIM_LAYER_ROOTS}/${name}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(scarasim_${name} PUBLIC ${L_PUBLIC} PRIVATE ${L_PRIVATE} $<BUILD_INTERFACE:scarasim_warnings>)
+  if(SCARASIM_SANITIZE)
+    # Instrumented archives need the sanitizer runtimes wherever they are linked: an installed package's
+    # consumers too.
+    target_link_options(scarasim_${name} INTERFACE -fsanitize=address,undefined)
+  endif()
   if(SCARASIM_PYTHON_FOUND)
     set_target_properties(scarasim_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
     target_compile_options(scarasim_${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-fno-semantic-interposition>)
