@@ -113,7 +113,7 @@ scarasim_layer(core
   PUBLIC Eigen3::Eigen)
 target_include_directories(scarasim_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>)
 scarasim_layer(model
-  SOURCES src/model/robot_model.cpp src/model/presets.cpp src/model/kinematics.cpp src/model/dynamics.cpp
+  SOURCES src/model/robot_model.cpp src/model/presets.cpp src/model/kinematics.cpp src/model/dynamics.cpp src/model/drive.cpp
           src/model/workspace.cpp
   PUBLIC scarasim_core)
 scarasim_layer(motion

@@ -147,7 +147,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
             fail(1, infeasible_message(task, *result.plan));
         } else {
             setup.emplace(simulation_setup(task, planned));
-            SimCsv csv(folder.file("sim.csv"), planned.trajectory.has_value(), static_cast<size_t>(sim_rows));
+            SimCsv csv(folder.file("sim.csv"), planned.trajectory.has_value(), static_cast<size_t>(sim_rows), model.has_drives());
             result.simulation = simulate(model, setup->controller, setup->q0, setup->qd0, setup->options, [&](const SimRow& row) {
                 csv.row(row);
                 if (recorder) recorder->sim_row(row);

@@ -1,5 +1,7 @@
 #include "scarasim/app/run_outputs.hpp"
 
+#include <algorithm>
+#include <iterator>
 #include <limits>
 #include <ostream>
 #include <sstream>
@@ -61,44 +63,64 @@ std::string fmt(double v, int digits) {
     return out.str();
 }
 
+namespace {
+// The columns a drive adds at the end of plan.csv and sim.csv.
+const std::vector<std::string> kDriveColumns = {"w_m1", "w_m2", "tau_m1", "tau_m2"};
+
+std::vector<std::string> plan_columns(bool drives) {
+    std::vector<std::string> columns = {"t",  "q1", "q2", "qd1", "qd2", "qdd1",  "qdd2",     "tau1",
+                                        "tau2", "x", "y", "xd",  "yd",  "det_j", "reachable"};
+    if (drives) columns.insert(columns.end(), kDriveColumns.begin(), kDriveColumns.end());
+    return columns;
+}
+}  // namespace
+
 PlanCsv::PlanCsv(const std::string& path, const RobotModel& model, size_t expected_rows)
-    : model_(model),
-      csv_(path, {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2", "x", "y", "xd", "yd", "det_j", "reachable"},
-           expected_rows) {}
+    : model_(model), csv_(path, plan_columns(model.has_drives()), expected_rows) {}
 
 void PlanCsv::row(const PlanRow& r) {
     constexpr double empty = std::numeric_limits<double>::quiet_NaN();
     const TrajectorySample& s = r.sample;
+    double values[19];
     if (s.solvable) {
-        csv_.row({s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1], s.xd[0],
-                  s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0});
+        const double v[] = {s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1], s.xd[0],
+                            s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0, r.w_m[0], r.w_m[1], r.tau_m[0], r.tau_m[1]};
+        std::copy(std::begin(v), std::end(v), values);
     } else {
         const Vec2 x = tip_position(model_, s.q);
-        csv_.row({s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0});
+        const double v[] = {s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0,
+                            empty, empty, empty, empty};
+        std::copy(std::begin(v), std::end(v), values);
     }
+    csv_.row(values, model_.has_drives() ? 19 : 15);
 }
 
 void PlanCsv::commit() { csv_.commit(); }
 
 namespace {
-std::vector<std::string> sim_columns(bool with_reference) {
+std::vector<std::string> sim_columns(bool with_reference, bool drives) {
     std::vector<std::string> columns = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
                                         "x", "y", "xd", "yd", "energy"};
     if (with_reference) columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
+    if (drives) columns.insert(columns.end(), kDriveColumns.begin(), kDriveColumns.end());
     return columns;
 }
 }  // namespace
 
-SimCsv::SimCsv(const std::string& path, bool with_reference, size_t expected_rows)
-    : with_reference_(with_reference), csv_(path, sim_columns(with_reference), expected_rows) {}
+SimCsv::SimCsv(const std::string& path, bool with_reference, size_t expected_rows, bool drives)
+    : with_reference_(with_reference), drives_(drives), csv_(path, sim_columns(with_reference, drives), expected_rows) {}
 
 void SimCsv::row(const SimRow& r) {
+    double values[23];
+    size_t n = 0;
+    for (double v : {r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
+                     r.xd[1], r.energy})
+        values[n++] = v;
     if (with_reference_)
-        csv_.row({r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
-                  r.xd[1], r.energy, r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy});
-    else
-        csv_.row({r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
-                  r.xd[1], r.energy});
+        for (double v : {r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy}) values[n++] = v;
+    if (drives_)
+        for (double v : {r.w_m[0], r.w_m[1], r.tau_m[0], r.tau_m[1]}) values[n++] = v;
+    csv_.row(values, n);
 }
 
 void SimCsv::commit() { csv_.commit(); }

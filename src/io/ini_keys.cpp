@@ -32,6 +32,7 @@ constexpr ListSection kListSections[] = {
     {"motion.", "motion", "motion"},
     {"link", "robot.links", ""},
     {"controller_link", "simulate.controller_model.links", ""},
+    {"drive", "robot.drives", "drive"},
 };
 
 // Keys whose INI name is not their YAML path below the section: the YAML nests them.
@@ -45,6 +46,8 @@ constexpr FlatKey kFlatKeys[] = {
     {"robot", "viscous", "friction.viscous", false},
     {"robot", "coulomb", "friction.coulomb", false},
     {"robot", "smoothing", "friction.smoothing", false},
+    {"drive", "viscous", "friction.viscous", false},
+    {"drive", "coulomb", "friction.coulomb", false},
     {"simulate", "kp", "gains.kp", false},
     {"simulate", "kd", "gains.kd", false},
     {"simulate", "initial_q", "initial.q", false},
@@ -133,7 +136,7 @@ std::string ini_key(const std::string& key, const ConfigNode* root) {
                 if (!motion || n >= motion->items.size() || motion->items[n].section.empty()) return key;
                 name = motion->items[n].section;
             } else if (std::strcmp(list.ini, "motion.") != 0 && n >= 2) {
-                return key;  // links are numbered 1 and 2
+                return key;  // links and drives are numbered 1 and 2
             }
             return section(name, *list.keys ? ini_name_below(list.keys, rest) : rest);
         }
@@ -164,6 +167,8 @@ std::optional<std::vector<std::string>> yaml_path_of(const std::string& section_
 }
 
 std::vector<std::string> motion_path_of(const std::string& key) { return below_section("motion", key, false); }
+
+std::vector<std::string> drive_path_of(const std::string& key) { return below_section("drive", key, false); }
 
 std::optional<std::vector<std::string>> joint_target_path(const std::string& key) {
     for (const FlatKey& f : kFlatKeys)

@@ -253,10 +253,31 @@ public:
             link.entries.emplace_back(e.name, std::move(leaf));
             return;
         }
+        if (section_number(e.section, "drive", number) != Numbered::no) {
+            ConfigNode& drive = numbered(e, "drive", drives_, "drive sections are [drive1] and [drive2]");
+            if (number < 1 || number > 2) throw InputError("[" + e.section + "]", "drives are numbered 1 and 2", file_, e.section_line);
+            const std::vector<std::string> path = drive_path_of(e.name);  // viscous: {friction, viscous}
+            if (path.size() == 1) {
+                drive.entries.emplace_back(e.name, std::move(leaf));
+            } else {
+                ConfigNode* group = nullptr;
+                for (auto& [k, child] : drive.entries)
+                    if (k == path[0]) group = &child;
+                if (!group) {
+                    ConfigNode g;
+                    g.kind = ConfigNode::Kind::map;
+                    g.line = e.line;
+                    drive.entries.emplace_back(path[0], std::move(g));
+                    group = &drive.entries.back().second;
+                }
+                group->entries.emplace_back(path[1], std::move(leaf));
+            }
+            return;
+        }
         const auto path = yaml_path_of(e.section, e.name);
         if (!path)
             throw InputError("[" + e.section + "]", "unknown section; expected robot, link1, link2, start, motion.N, "
-                                                    "simulate, controller_model, controller_link1/2 or output",
+                                                    "simulate, controller_model, controller_link1/2, drive1/2 or output",
                              file_, e.section_line);
         insert(*path, std::move(leaf), shown, e.line);
     }
@@ -265,6 +286,7 @@ public:
     void finish() {
         put_links(links_, "robot", {"robot"});
         put_links(controller_links_, "simulate.controller_model", {"simulate", "controller_model"});
+        put_links(drives_, "robot", {"robot"}, "drives");
         if (!motions_.empty()) {
             ConfigNode list;
             list.kind = ConfigNode::Kind::list;
@@ -341,7 +363,9 @@ private:
         }
     }
 
-    void put_links(std::map<int, Section>& links, const std::string& key, const std::vector<std::string>& where) {
+    // [link1]/[link2] (or [drive1]/[drive2]: `name` "drives") become the list `name` at `where`.
+    void put_links(std::map<int, Section>& links, const std::string& key, const std::vector<std::string>& where,
+                   const std::string& name = "links") {
         if (links.empty()) return;
         ConfigNode list;
         list.kind = ConfigNode::Kind::list;
@@ -356,13 +380,16 @@ private:
         for (const std::string& k : where) {
             const ConfigNode* existing = node->find(k);
             if (existing && existing->kind != ConfigNode::Kind::map)
-                throw InputError(key, "given as a value on line " + std::to_string(existing->line) + " and with [link] sections",
+                throw InputError(key, "given as a value on line " + std::to_string(existing->line) + " and with [" +
+                                          name.substr(0, name.size() - 1) + "] sections",
                                  file_, existing->line);
             node = &node->entry(k, list.line);
         }
-        if (const ConfigNode* given = node->find("links"))
-            throw InputError(key + ".links", "the links are the sections [link1] and [link2], not a key", file_, given->line);
-        node->entries.emplace_back("links", std::move(list));
+        const std::string one = name.substr(0, name.size() - 1);
+        if (const ConfigNode* given = node->find(name))
+            throw InputError(key + "." + name, "the " + name + " are the sections [" + one + "1] and [" + one + "2], not a key",
+                             file_, given->line);
+        node->entries.emplace_back(name, std::move(list));
     }
 
     // For a joint move, INI's `to = x, y` with `elbow = ...` is YAML's `to: {xy: [x, y], elbow: ...}`
@@ -391,7 +418,7 @@ private:
 
     const std::string& file_;
     std::set<std::string> seen_;
-    std::map<int, Section> motions_, links_, controller_links_;
+    std::map<int, Section> motions_, links_, controller_links_, drives_;
     std::unordered_map<std::string, std::unordered_map<std::string, size_t>> index_;  // path -> key -> place in entries
     size_t values_ = 0;
 };

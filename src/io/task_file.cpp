@@ -185,6 +185,8 @@ public:
     Elbow elbow(const ConfigNode& n, const std::string& key) { return choice(n, key, kElbowNames); }
 
     RobotParameters robot(const ConfigNode& n, const std::string& key, RobotParameters base, bool allow_preset);
+    std::array<DriveParameters, 2> drives(const ConfigNode& n, const std::string& key);
+    DriveParameters drive(const ConfigNode& n, const std::string& key);
     void start(const ConfigNode& n);
     MotionSpec motion(const ConfigNode& n, const std::string& key);
     void simulate(const ConfigNode& n);
@@ -198,7 +200,10 @@ private:
 RobotParameters Reader::robot(const ConfigNode& n, const std::string& key, RobotParameters p, bool allow_preset) {
     std::vector<std::string> allowed = {"links", "gravity", "joint_limits", "max_velocity", "max_acceleration",
                                         "max_torque", "friction", "payload"};
-    if (allow_preset) allowed.insert(allowed.begin(), "preset");
+    if (allow_preset) {
+        allowed.insert(allowed.begin(), "preset");
+        allowed.push_back("drives");
+    }
     keys(n, key, allowed);
     if (const ConfigNode* preset = n.find("preset")) {
         const std::string name = text(*preset, key + ".preset");
@@ -262,8 +267,53 @@ RobotParameters Reader::robot(const ConfigNode& n, const std::string& key, Robot
         changed = true;
     }
     if (auto* v = n.find("payload")) { p.payload = non_negative(*v, key + ".payload", "kg"); changed = true; }
+    if (auto* v = n.find("drives")) { p.drives = drives(*v, key + ".drives"); changed = true; }
     if (changed) p.name = base_name == "custom" ? "custom" : base_name + " (modified)";
     return p;
+}
+
+std::array<DriveParameters, 2> Reader::drives(const ConfigNode& n, const std::string& key) {
+    visit(n, key);
+    if (n.kind != Kind::list || n.items.size() != 2)
+        fail(n, key, "expected a list of exactly two drives, joint 1 and joint 2, got " +
+                         (n.kind == Kind::list ? std::to_string(n.items.size()) + " drives" : shown(n)));
+    return {drive(n.items[0], key + "[0]"), drive(n.items[1], key + "[1]")};
+}
+
+DriveParameters Reader::drive(const ConfigNode& n, const std::string& key) {
+    constexpr double rpm = 2.0 * kPi / 60.0;  // [rad/s]
+    keys(n, key, {"gear_ratio", "rotor_inertia", "efficiency", "friction", "torque_speed", "rated_torque", "max_speed"});
+    auto require = [&](const char* k) -> const ConfigNode& {
+        const ConfigNode* v = n.find(k);
+        if (!v) fail(n, key + "." + k, "missing; a drive needs gear_ratio, torque_speed, rated_torque and max_speed");
+        return *v;
+    };
+    DriveParameters d;
+    d.gear_ratio = number(require("gear_ratio"), key + ".gear_ratio", "motor turns per joint turn");
+    if (auto* v = n.find("rotor_inertia")) d.rotor_inertia = number(*v, key + ".rotor_inertia", "kg m^2");
+    if (auto* v = n.find("efficiency")) d.efficiency = number(*v, key + ".efficiency", "");
+    if (auto* f = n.find("friction")) {
+        keys(*f, key + ".friction", {"viscous", "coulomb"});
+        if (auto* v = f->find("viscous")) d.viscous = number(*v, key + ".friction.viscous", "N m s/rad");
+        if (auto* v = f->find("coulomb")) d.coulomb = number(*v, key + ".friction.coulomb", "N m");
+    }
+    // [[rpm, N m], ...] or the INI form rpm1, Nm1, rpm2, Nm2, ...
+    const std::string tk = key + ".torque_speed";
+    const ConfigNode& t = require("torque_speed");
+    visit(t, tk);
+    if (t.kind != Kind::list || t.items.empty()) fail(t, tk, "expected a list of [rpm, N m] points, got " + shown(t));
+    std::vector<Vec2> points;
+    if (t.items.front().kind == Kind::list) {
+        for (size_t i = 0; i < t.items.size(); ++i) points.push_back(vec2(t.items[i], tk + "[" + std::to_string(i) + "]", "rpm, N m"));
+    } else {
+        const auto flat = numbers(t, tk, "rpm, N m");
+        if (flat.size() % 2 != 0) fail(t, tk, "expected rpm, N m pairs, got " + std::to_string(flat.size()) + " numbers");
+        for (size_t i = 0; i < flat.size(); i += 2) points.emplace_back(flat[i], flat[i + 1]);
+    }
+    for (const Vec2& pt : points) d.torque_speed.push_back({pt[0] * rpm, pt[1]});
+    d.rated_torque = number(require("rated_torque"), key + ".rated_torque", "N m");
+    d.max_speed = number(require("max_speed"), key + ".max_speed", "rpm") * rpm;
+    return d;
 }
 
 void Reader::start(const ConfigNode& n) {

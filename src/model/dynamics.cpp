@@ -3,6 +3,7 @@
 #include "scarasim/model/trig.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace scarasim {
 
@@ -78,6 +79,61 @@ Vec2 forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, co
     // M is symmetric positive definite; its 2x2 inverse is the adjugate over the determinant.
     const double inv_det = 1.0 / (m.m11 * m.m22 - m.m12 * m.m12);
     return Vec2(m.m22 * r[0] - m.m12 * r[1], m.m11 * r[1] - m.m12 * r[0]) * inv_det;
+}
+
+Vec2 motor_speeds(const RobotModel& model, const Vec2& qd) {
+    return Vec2(motor_speed(model.drive(0), qd[0]), motor_speed(model.drive(1), qd[1]));
+}
+
+Vec2 motor_torques(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd) {
+    const Vec2 tau = inverse_dynamics(model, q, qd, qdd);
+    const double s = model.friction().coulomb_smoothing;
+    return Vec2(motor_torque(model.drive(0), tau[0], qd[0], qdd[0], s),
+                motor_torque(model.drive(1), tau[1], qd[1], qdd[1], s));
+}
+
+DrivenMotion driven_forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& tau_m) {
+    const InertialTerms m = inertial_terms(model, q[1], qd);
+    const Vec2 h = m.b + gravity_torque(model, q) + friction_torque(model, qd);
+    const double s = model.friction().coulomb_smoothing;
+    Vec2 drive_torque, reflected;  // tau_m - motor friction [N m]; N J_m [kg m^2]
+    for (int j = 0; j < 2; ++j) {
+        const DriveParameters& d = model.drive(j);
+        drive_torque[j] = tau_m[j] - motor_friction(d, qd[j], s);
+        reflected[j] = d.gear_ratio * d.rotor_inertia;
+    }
+    DrivenMotion best;
+    double best_violation = std::numeric_limits<double>::infinity();
+    // Modes: bit j set = joint j back-driven (k = 1 / eta). A joint at rest is always motoring.
+    for (int mode = 0; mode < 4; ++mode) {
+        Vec2 k;
+        bool possible = true;
+        for (int j = 0; j < 2; ++j) {
+            const bool back = (mode >> j) & 1;
+            if (back && qd[j] == 0.0) possible = false;
+            const DriveParameters& d = model.drive(j);
+            k[j] = d.gear_ratio * (back ? 1.0 / d.efficiency : d.efficiency);  // tau = k tau_g
+        }
+        if (!possible) continue;
+        const double a11 = m.m11 + k[0] * reflected[0], a22 = m.m22 + k[1] * reflected[1], a12 = m.m12;
+        const Vec2 r = k.cwiseProduct(drive_torque) - h;
+        const double inv_det = 1.0 / (a11 * a22 - a12 * a12);
+        const Vec2 qdd((a22 * r[0] - a12 * r[1]) * inv_det, (a11 * r[1] - a12 * r[0]) * inv_det);
+        const Vec2 tau_g = drive_torque - reflected.cwiseProduct(qdd);
+        double violation = 0.0;  // how far the signs disagree with the mode [N m rad/s]
+        for (int j = 0; j < 2; ++j) {
+            const bool back = (mode >> j) & 1;
+            const double power = tau_g[j] * qd[j];
+            violation += back ? std::max(power, 0.0) : std::max(-power, 0.0);
+        }
+        if (violation < best_violation) {
+            best_violation = violation;
+            best.qdd = qdd;
+            best.tau = k.cwiseProduct(tau_g);
+            if (violation == 0.0) break;
+        }
+    }
+    return best;
 }
 
 double kinetic_energy(const RobotModel& model, const Vec2& q, const Vec2& qd) {

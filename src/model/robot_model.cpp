@@ -79,6 +79,8 @@ void validate(const RobotParameters& p) {
     require_positive(p.max_velocity, "robot.max_velocity");
     require_positive(p.max_acceleration, "robot.max_acceleration");
     require_positive(p.max_torque, "robot.max_torque");
+    if (p.drives)
+        for (int j = 0; j < 2; ++j) validate_drive((*p.drives)[static_cast<size_t>(j)], "robot.drives[" + std::to_string(j) + "]");
     // det M(q) = a d - d^2 - c^2 cos^2 q2 (constants of RobotModel) is smallest at q2 = 0: the arm must
     // have inertia in every direction of motion, or qdd = M^-1 (...) does not exist.
     const InertiaConstants k = inertia_constants(p);

@@ -387,6 +387,10 @@ void sample_plan(const Trajectory& trajectory, const RobotModel& model, double r
         row.sample = trajectory.sample(grid.at(k));
         row.tau = inverse_dynamics(model, row.sample.q, row.sample.qd, row.sample.qdd);
         row.det_j = jacobian_determinant(model, row.sample.q);
+        if (model.has_drives()) {
+            row.w_m = motor_speeds(model, row.sample.qd);
+            row.tau_m = motor_torques(model, row.sample.q, row.sample.qd, row.sample.qdd);
+        }
         sink(row);
     }
 }

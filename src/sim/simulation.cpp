@@ -90,18 +90,29 @@ MethodChoice method_for(const RobotModel& plant, const Controller& controller, A
 
 }  // namespace
 
-Vec2 ArmOde::saturate(const Vec2& tau) const {
+Vec2 ArmOde::saturate(const Vec2& tau, const Vec2& qd) const {
+    if (plant_.has_drives()) {
+        Vec2 out;
+        for (int j = 0; j < 2; ++j) {
+            const DriveParameters& d = plant_.drive(j);
+            const double peak = peak_torque(d, motor_speed(d, qd[j]));
+            out[j] = std::clamp(tau[j], -peak, peak);
+        }
+        return out;
+    }
     const auto& max = plant_.parameters().max_torque;
     return max ? Vec2(tau.cwiseMax(-*max).cwiseMin(*max)) : tau;
 }
 
 Vec2 ArmOde::applied_torque(double t, const Vec2& q, const Vec2& qd) const {
-    return saturate(controller_.torque(t, q, qd));
+    return saturate(controller_.torque(t, q, qd), qd);
 }
 
 void ArmOde::rhs(double t, const double* y, double* ydot) {
     const Vec2 q(y[0], y[1]), qd(y[2], y[3]);
-    const Vec2 qdd = forward_dynamics(plant_, q, qd, applied_torque(t, q, qd));
+    const Vec2 applied = applied_torque(t, q, qd);
+    const Vec2 qdd = plant_.has_drives() ? driven_forward_dynamics(plant_, q, qd, applied).qdd
+                                         : forward_dynamics(plant_, q, qd, applied);
     ydot[0] = qd[0];
     ydot[1] = qd[1];
     ydot[2] = qdd[0];
@@ -132,6 +143,8 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
     const double band = joint_limit_tolerance(options);
     if (limits && !within_joint_limits(plant, q0, band))
         throw std::invalid_argument("the initial joint angles are outside the joint limits");
+    if (plant.has_drives() != controller.drives())
+        throw std::invalid_argument("the plant and the controller's model must both have drives or neither");
     ArmOde ode(plant, controller, limits, band);
     result.method = method_for(plant, controller, ode, q0, qd0, options);
     CvodeIntegrator integrator(ode, result.method.method, options.rtol, absolute_tolerance(options));
@@ -149,9 +162,18 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
         row.q = Vec2(y[0], y[1]);
         row.qd = Vec2(y[2], y[3]);
         const Vec2 commanded = controller.torque(t, row.q, row.qd);
-        row.tau = ode.saturate(commanded);
-        if (commanded != row.tau) result.saturated = true;
-        row.qdd = forward_dynamics(plant, row.q, row.qd, row.tau);
+        const Vec2 applied = ode.saturate(commanded, row.qd);
+        if (commanded != applied) result.saturated = true;
+        if (plant.has_drives()) {
+            const DrivenMotion m = driven_forward_dynamics(plant, row.q, row.qd, applied);
+            row.qdd = m.qdd;
+            row.tau = m.tau;
+            row.tau_m = applied;
+            row.w_m = motor_speeds(plant, row.qd);
+        } else {
+            row.tau = applied;
+            row.qdd = forward_dynamics(plant, row.q, row.qd, row.tau);
+        }
         row.x = tip_position(plant, row.q);
         row.xd = jacobian(plant, row.q) * row.qd;
         row.energy = total_energy(plant, row.q, row.qd);

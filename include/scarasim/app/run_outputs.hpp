@@ -31,12 +31,13 @@ private:
 /// energy and, with a planned reference, q1_ref,q2_ref,x_ref,y_ref,e_xy.
 class SimCsv {
 public:
-    SimCsv(const std::string& path, bool with_reference, size_t expected_rows = 0);
+    /// `drives`: w_m1,w_m2,tau_m1,tau_m2 at the end.
+    SimCsv(const std::string& path, bool with_reference, size_t expected_rows = 0, bool drives = false);
     void row(const SimRow& row);
     void commit();
 
 private:
-    bool with_reference_;
+    bool with_reference_, drives_;
     CsvWriter csv_;
 };
 

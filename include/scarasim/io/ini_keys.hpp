@@ -4,6 +4,7 @@
 //   [controller_model] ...   <-> simulate.controller_model... [simulate] initial_q <-> simulate.initial.q
 //   [link2] mass             <-> robot.links[1].mass          [motion.3] to_q      <-> motion[2].to.q
 //   [controller_link1] com   <-> simulate.controller_model.links[0].com
+//   [drive1] viscous        <-> robot.drives[0].friction.viscous
 //   [motion.3] to, elbow     <-> motion[2].to.xy, motion[2].to.elbow (a joint move's target)
 // Keys before the first section are top-level keys; every other key of a section is section.key.
 #pragma once
@@ -24,6 +25,9 @@ std::optional<std::vector<std::string>> yaml_path_of(const std::string& section,
 /// The YAML path of a key of a [motion.N] section below that motion: to_q -> {to, q}, else {key}. (A
 /// joint move's `to` and `elbow` become to.xy and to.elbow once its type is known: joint_target_path.)
 std::vector<std::string> motion_path_of(const std::string& key);
+/// The YAML path of a key of a [driveN] section below that drive: viscous -> {friction, viscous},
+/// coulomb -> {friction, coulomb}, else {key}.
+std::vector<std::string> drive_path_of(const std::string& key);
 /// to -> {to, xy}, elbow -> {to, elbow}: the keys a joint move's target is made of.
 std::optional<std::vector<std::string>> joint_target_path(const std::string& key);
 

@@ -32,6 +32,29 @@ Vec2 inverse_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, co
 /// qdd = M(q)^-1 (tau - b(q, qd) - g(q) - tau_f(qd)) [rad/s^2].
 Vec2 forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& tau);
 
+/// With drives (RobotModel::has_drives): the motor speeds w_m = N qd [rad/s].
+Vec2 motor_speeds(const RobotModel& model, const Vec2& qd);
+
+/// With drives: the motor torques the motion needs [N m], motor_torque (drive.hpp) of the load torque
+/// tau = inverse_dynamics(q, qd, qdd), joint by joint.
+Vec2 motor_torques(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd);
+
+/// The arm driven by motor torques: joint accelerations and the load torques the gears deliver.
+struct DrivenMotion {
+    Vec2 qdd = Vec2::Zero();  ///< [rad/s^2]
+    Vec2 tau = Vec2::Zero();  ///< load torque delivered to each link [N m]
+};
+
+/// With drives: forward dynamics under motor torques tau_m [N m]. Solves
+///   M(q) qdd + b(q, qd) + g(q) + tau_f(qd) = tau,
+///   tau_j = load_torque(drive_j, tau_m_j - J_m N qdd_j - motor_friction_j(qd_j), qd_j),
+/// i.e. per mode k_j = eta_j (the motor drives the load, tau_j qd_j >= 0) or 1 / eta_j (the load drives
+/// back): (M + diag(k N^2 J_m)) qdd = diag(k N) (tau_m - friction_m) - b - g - tau_f, taking the mode
+/// pair whose tau agrees with its signs (unique: the map is piecewise linear with P-matrix pieces).
+/// With eta = 1 this is the arm with N^2 J_m on M's diagonal, N^2 b_m added to the viscous and N c_m
+/// to the Coulomb friction of the joint (joint-side equivalents of the motor-side losses).
+DrivenMotion driven_forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& motor_torque);
+
 /// T = 1/2 qd^T M(q) qd [J].
 double kinetic_energy(const RobotModel& model, const Vec2& q, const Vec2& qd);
 

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "scarasim/core/types.hpp"
+#include "scarasim/model/drive.hpp"
 
 namespace scarasim {
 
@@ -37,12 +38,16 @@ struct RobotParameters {
     std::optional<Vec2> max_acceleration;    ///< |qdd| limits [rad/s^2]
     std::optional<Vec2> max_torque;          ///< |tau| limits [N m]
     Friction friction;
+    /// Optional drive trains of joints 1 and 2 (model/drive.hpp): with them the plan and the simulation
+    /// carry motor speeds and torques, and the simulated plant the reflected rotor inertia and motor losses.
+    std::optional<std::array<DriveParameters, 2>> drives;
 };
 
 /// Throws InputError naming the field ("robot.links[1].mass", ...) when a parameter is not
 /// finite, a length or mass <= 0, a centre of mass outside [0, L], an inertia < 0, a lower limit
 /// >= its upper limit, a velocity/acceleration/torque limit <= 0, or when the mass matrix is singular
-/// (det M(q) <= 1e-12 a d at theta2 = 0: no inertia in some direction of motion).
+/// (det M(q) <= 1e-12 a d at theta2 = 0: no inertia in some direction of motion), and what
+/// validate_drive refuses in a drive ("robot.drives[1].efficiency", ...).
 void validate(const RobotParameters& parameters);
 
 /// Link 2 with the payload merged in as a point mass at the tip (the composite rigid body).
@@ -85,6 +90,9 @@ public:
     bool frictionless() const { return frictionless_; }
     bool gravity_free() const { return gravity_free_; }
     const CompositeLink& link2_with_payload() const { return link2_; }
+    bool has_drives() const { return p_.drives.has_value(); }
+    /// Joint j's drive; only when has_drives().
+    const DriveParameters& drive(int j) const { return (*p_.drives)[static_cast<size_t>(j)]; }
 
     double inertia_a() const { return a_; }  ///< [kg m^2], see class comment
     double inertia_c() const { return c_; }  ///< [kg m^2]

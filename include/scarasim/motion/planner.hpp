@@ -26,6 +26,9 @@ struct PlanRow {
     TrajectorySample sample;
     Vec2 tau = Vec2::Zero();  ///< inverse-dynamics torque the motion needs [N m]
     double det_j = 0.0;       ///< det J [m^2]
+    /// With drives (RobotModel::has_drives), else zero: motor speeds w_m = N qd [rad/s] and the motor
+    /// torques tau_m the motion needs (motor_torques) [N m].
+    Vec2 w_m = Vec2::Zero(), tau_m = Vec2::Zero();
 };
 
 /// Samples on the output grid (TimeGrid: t_k = k / rate, and T), each row handed to `sink` in order.

@@ -27,7 +27,10 @@ public:
     ///   feedforward:     M(q_r) qdd_r + b(q_r, qd_r) + g(q_r) + tau_f(qd_r)   (the plan's torque)
     ///   pd:              Kp e + Kd ed + g(q)                                   (gravity compensation)
     ///   computed_torque: M(q) (qdd_r + Kd ed + Kp e) + b(q, qd) + g(q) + tau_f(qd)
-    /// with e = q_r - q, ed = qd_r - qd, all with the controller's model.
+    /// with e = q_r - q, ed = qd_r - qd, all with the controller's model. With drives (the model's
+    /// has_drives) the command is the motor torque tau_m [N m]: for feedforward and computed_torque the
+    /// motor torque (motor_torque, drive.hpp) of that joint torque at the reference's (feedforward) or the
+    /// measured (computed_torque) speed and the acceleration asked; for pd the joint torque over N.
     Vec2 torque(double t, const Vec2& q, const Vec2& qd) const;
     /// The reference at t (the plan, or the rest pose) [rad], [rad/s], [rad/s^2].
     TrajectorySample reference(double t) const;
@@ -36,6 +39,8 @@ public:
     /// a reference, or for `none`).
     std::vector<double> breakpoints() const;
     bool has_reference() const { return reference_ != nullptr; }
+    /// Whether the command is a motor torque (the controller's model has drives).
+    bool drives() const { return model_.has_drives(); }
 
 private:
     ControllerKind kind_;

@@ -1,6 +1,7 @@
 // Closed-loop simulation: the forward-dynamics ODE of the plant under a controller, integrated by CVODE
 // with output at exact times and joint limits as hard events.
 //   d/dt [q, qd] = [qd, M(q)^-1 (sat(tau(t, q, qd)) - b(q, qd) - g(q) - tau_f(qd))]
+// With drives the controller commands motor torques and qdd is driven_forward_dynamics' (dynamics.hpp).
 #pragma once
 
 #include <functional>
@@ -25,10 +26,11 @@ public:
     int root_count() const override { return limits_ ? 4 : 0; }
     void rhs(double t, const double* y, double* ydot) override;
     void roots(double t, const double* y, double* g) override;
-    /// The controller's torque clamped to the plant's max_torque [N m].
+    /// The controller's torque clamped to the plant's max_torque [N m]; with drives the motor torque
+    /// clamped to each motor's peak curve at its speed (peak_torque(N qd)) [N m].
     Vec2 applied_torque(double t, const Vec2& q, const Vec2& qd) const;
-    /// tau clamped to the plant's max_torque [N m].
-    Vec2 saturate(const Vec2& tau) const;
+    /// tau clamped to the plant's max_torque [N m] (with drives: a motor torque to the peak curve at qd).
+    Vec2 saturate(const Vec2& tau, const Vec2& qd = Vec2::Zero()) const;
 
 private:
     const RobotModel& plant_;
@@ -66,7 +68,8 @@ double absolute_tolerance(const SimulationOptions& options);
 struct SimRow {
     double t = 0.0;                                                 ///< [s]
     Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();  ///< [rad], [rad/s], [rad/s^2]
-    Vec2 tau = Vec2::Zero();  ///< applied torque after saturation [N m]
+    Vec2 tau = Vec2::Zero();  ///< applied torque after saturation [N m]; with drives the gears' load torque
+    Vec2 w_m = Vec2::Zero(), tau_m = Vec2::Zero();  ///< with drives: motor speed [rad/s], applied motor torque [N m]
     Vec2 x = Vec2::Zero(), xd = Vec2::Zero();  ///< tip [m], [m/s]
     double energy = 0.0;      ///< T + U of the plant [J]
     Vec2 q_ref = Vec2::Zero(), x_ref = Vec2::Zero();  ///< reference [rad], [m] (with a planned reference)
