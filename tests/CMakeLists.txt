@@ -26,6 +26,7 @@ add_executable(scarasim_tests
   test_batch.cpp
   test_control.cpp
   test_fuzz_corpus.cpp
+  test_drives.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json scarasim_warnings)
 target_link_libraries(scarasim_tests PRIVATE ${SCARASIM_SUNDIALS})  # test_sundials_parts.cpp: SUNDIALS' headers

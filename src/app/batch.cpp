@@ -3,7 +3,10 @@
 #include <charconv>
 #include <string_view>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <mutex>
@@ -44,6 +47,8 @@ struct Outcome {
     // Figures of a task that ran to the end; none (an empty cell) when it failed, was invalid or has no
     // such figure (no motion: no plan; no reference: no tracking error).
     std::optional<double> duration, peak_tau1, peak_tau2, max_e_xy;
+    // With drives, of a feasible plan: peak/curve, RMS/rated and J_load / (N^2 J_m) of joints 1 and 2.
+    std::optional<std::array<DriveSizing, 2>> drives;
 };
 
 std::string cell(const std::optional<double>& v) { return v ? format_number(*v) : std::string(); }
@@ -119,6 +124,7 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
                         o.peak_tau2 = r.plan->metrics.peak_tau[1];
                     }
                     if (r.exit_code == 0 && r.simulation && r.plan) o.max_e_xy = r.simulation->max_e_xy;
+                    if (r.plan && r.plan->feasible()) o.drives = r.plan->drives;
                 } catch (...) {
                     const ErrorOutcome e = outcome_of(std::current_exception());
                     o.status = e.status;
@@ -141,13 +147,27 @@ int run_batch(const std::vector<std::string>& files, const BatchOptions& options
     if (options.progress && !mine.empty()) err << "\n";
 
     AtomicFile csv(folder.file("batch.csv"));
-    csv.stream() << "index,name,file,folder,status,exit_code,duration,peak_tau1,peak_tau2,max_e_xy,error\n";
+    // The drive columns come after the contract's, when a task of the batch has drives.
+    const bool drives = std::any_of(outcomes.begin(), outcomes.end(), [](const Outcome& o) { return o.drives.has_value(); });
+    csv.stream() << "index,name,file,folder,status,exit_code,duration,peak_tau1,peak_tau2,max_e_xy,error"
+                 << (drives ? ",motor_peak_ratio1,motor_peak_ratio2,motor_rms_ratio1,motor_rms_ratio2,inertia_ratio1,inertia_ratio2" : "")
+                 << "\n";
     int worst = 0, failed = 0;
     for (size_t i = 0; i < mine.size(); ++i) {
         const Outcome& o = outcomes[i];
         csv.stream() << mine[i] << ',' << csv_text(o.name) << ',' << csv_text(o.file) << ',' << csv_text(o.folder) << ','
                      << o.status << ',' << o.exit_code << ',' << cell(o.duration) << ',' << cell(o.peak_tau1) << ','
-                     << cell(o.peak_tau2) << ',' << cell(o.max_e_xy) << ',' << csv_text(o.error) << '\n';
+                     << cell(o.peak_tau2) << ',' << cell(o.max_e_xy) << ',' << csv_text(o.error);
+        if (drives) {
+            auto figure = [&](double DriveSizing::*field, int j) {
+                if (!o.drives) return std::string();
+                const double v = (*o.drives)[static_cast<size_t>(j)].*field;
+                return std::isfinite(v) ? format_number(v) : std::string();
+            };
+            for (auto field : {&DriveSizing::peak_ratio, &DriveSizing::rms_ratio, &DriveSizing::inertia_ratio})
+                csv.stream() << ',' << figure(field, 0) << ',' << figure(field, 1);
+        }
+        csv.stream() << '\n';
         std::istringstream warnings(o.warnings);  // "scarasim: warning: ..." of the task, named by its file
         for (std::string line; std::getline(warnings, line);)
             err << "scarasim batch: " << printable(o.file) << ": " << printable(line.rfind("scarasim: ", 0) == 0 ? line.substr(10) : line) << "\n";

@@ -65,6 +65,9 @@ RunResult check_task(const Task& task, std::ostream& log) {
         if (!planned.report.feasible()) {
             result.exit_code = 1;
             result.error = infeasible_message(task, planned.report);
+        } else if (planned.report.overheating_joint() >= 0) {
+            result.exit_code = 1;
+            result.error = overheating_message(planned.report);
         }
     } else {
         log << "plan: no motion; start pose (" << fmt(rad_to_deg(planned.start_q[0])) << ", "
@@ -155,6 +158,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
             csv.commit();
             const SimulationResult& sim = *result.simulation;
             if (!sim.ok()) fail(1, simulation_failure(sim));
+            else if (result.plan && result.plan->overheating_joint() >= 0) fail(1, overheating_message(*result.plan));
             if (!options.quiet) print_simulation_report(log, setup->controller, sim);
         }
     } catch (...) {

@@ -1,6 +1,7 @@
 #include "scarasim/app/run_outputs.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <iterator>
 #include <limits>
 #include <ostream>
@@ -164,6 +165,33 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
         figures("peak_power", m.peak_power);
         figures("energy", m.energy);
         figure("min_abs_det_j", m.min_abs_det_j);
+        if (p.drives) {
+            // The sizing figures of each drive (README "Drive trains"), null for an infeasible plan.
+            if (!f) {
+                j.null("drives");
+            } else {
+                j.begin_array("drives");
+                for (int k = 0; k < 2; ++k) {
+                    const DriveSizing& z = (*p.drives)[static_cast<size_t>(k)];
+                    j.begin_object()
+                        .value("joint", k + 1)
+                        .value("peak_torque", z.peak_torque)
+                        .value("peak_ratio", z.peak_ratio)
+                        .value("peak_ratio_speed", z.peak_ratio_speed)
+                        .value("peak_ratio_time", z.peak_ratio_time)
+                        .value("peak_speed", z.peak_speed)
+                        .value("rms_torque", z.rms_torque)
+                        .value("rated_torque", z.rated_torque)
+                        .value("rms_ratio", z.rms_ratio)
+                        .value("peak_power", z.peak_power)
+                        .value("mean_power", z.mean_power);
+                    if (std::isfinite(z.inertia_ratio)) j.value("inertia_ratio", z.inertia_ratio);
+                    else j.null("inertia_ratio");
+                    j.value("overheats", z.overheats()).end_object();
+                }
+                j.end_array();
+            }
+        }
         j.value("feasible", f).begin_array("violations");
         for (const Violation& v : p.violations) {
             j.begin_object()
@@ -171,6 +199,7 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
                 .value("segment", v.motion)
                 .value("line", task.line_of(motion_key(static_cast<size_t>(v.motion))));
             if (v.joint >= 0) j.value("joint", v.joint + 1);
+            if (v.kind == ViolationKind::motor_torque) j.value("motor_speed", v.motor_speed);
             j.value("time", v.time)
                 .value("time_end", v.time_end)
                 .value("time_worst", v.worst_time)
@@ -258,6 +287,8 @@ void print_plan_report(std::ostream& log, const Task& task, const PlanReport& re
         << " N m, peak speed " << fmt(rad_to_deg(p.peak_qd[0])) << " / " << fmt(rad_to_deg(p.peak_qd[1]))
         << " deg/s, peak power " << fmt(p.peak_power[0]) << " / " << fmt(p.peak_power[1]) << " W, energy "
         << fmt(p.energy[0]) << " / " << fmt(p.energy[1]) << " J per cycle\n";
+    if (report.drives)
+        for (int k = 0; k < 2; ++k) log << "drive " << k + 1 << ": " << describe_sizing((*report.drives)[static_cast<size_t>(k)]) << "\n";
     log << "plan: feasible\n";
 }
 
@@ -276,6 +307,25 @@ void print_simulation_report(std::ostream& log, const Controller& controller, co
     if (controller.has_reference()) log << ", max tip error " << fmt(sim.max_e_xy) << " m";
     if (sim.energy_drift) log << ", energy drift " << fmt(*sim.energy_drift);
     log << "\n";
+}
+
+std::string describe_sizing(const DriveSizing& z) {
+    constexpr double rpm = 60.0 / (2.0 * kPi);
+    return "peak |tau_m| " + fmt(z.peak_torque) + " N m, peak/curve " + fmt(z.peak_ratio) + " at " +
+           fmt(z.peak_ratio_speed * rpm) + " rpm (t = " + fmt(z.peak_ratio_time) + " s), peak speed " +
+           fmt(z.peak_speed * rpm) + " rpm, RMS tau_m " + fmt(z.rms_torque) + " N m = " + fmt(z.rms_ratio) +
+           " of rated " + fmt(z.rated_torque) + " N m" + (z.overheats() ? " (OVERHEATS)" : "") + ", motor power peak " +
+           fmt(z.peak_power) + " W, mean " + fmt(z.mean_power) + " W, inertia ratio J_load/(N^2 J_m) " +
+           (std::isfinite(z.inertia_ratio) ? fmt(z.inertia_ratio) : std::string("inf"));
+}
+
+std::string overheating_message(const PlanReport& report) {
+    const int j = report.overheating_joint();
+    if (j < 0) return "";
+    const DriveSizing& z = (*report.drives)[static_cast<size_t>(j)];
+    return "joint " + std::to_string(j + 1) + " motor overheats: RMS motor torque " + fmt(z.rms_torque) +
+           " N m over the repeated cycle against its rated (continuous) " + fmt(z.rated_torque) + " N m (" +
+           fmt(100.0 * z.rms_ratio, 4) + " %)";
 }
 
 std::string infeasible_message(const Task& task, const PlanReport& report) {

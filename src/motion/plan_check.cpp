@@ -24,6 +24,13 @@ double cos_q2(const RobotModel& model, const Vec2& p) {
     return (p.squaredNorm() - model.link_lengths_squared()) * model.inverse_two_l1_l2();
 }
 
+// |tau_m| / peak_torque(|w_m|): above 1 beyond the curve (infinite where the curve is 0 and tau_m is not).
+double curve_ratio(const DriveParameters& d, const MotionState& s, int j) {
+    const double available = peak_torque(d, s.w_m[j]), need = std::abs(s.tau_m[j]);
+    if (available > 0.0) return need / available;
+    return need > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
+}
+
 // A quantity of the states where q solves the tip point (NaN elsewhere).
 template <typename F>
 Quantity where_solvable(F f) {
@@ -131,11 +138,65 @@ struct SegmentJudge {
         }
     }
 
+    void check_drive_limits() {
+        if (!model.has_drives()) return;
+        for (int j = 0; j < 2; ++j) {
+            const DriveParameters& d = model.drive(j);
+            flag_all(ViolationKind::motor_speed, j,
+                     scan.above(where_solvable([j](const MotionState& s) { return std::abs(s.w_m[j]); }),
+                                d.max_speed * (1.0 + kLimitTolerance)),
+                     [](const Excursion& e) { return e.worst.value; }, d.max_speed);
+            // One violation an excursion, the worst point's torque, curve and speed; beyond kMostExcursions
+            // the rest are counted in the last one's `more`.
+            const std::vector<Excursion> over =
+                scan.above(where_solvable([j, &d](const MotionState& s) { return curve_ratio(d, s, j); }), 1.0 + kLimitTolerance);
+            for (size_t k = 0; k < over.size() && k < kMostExcursions; ++k) {
+                const MotionState worst = segment_state(trajectory, model, index, over[k].worst.t);
+                const double speed = std::abs(worst.w_m[j]);
+                Violation& v = flag(ViolationKind::motor_torque, j, over[k], std::abs(worst.tau_m[j]), peak_torque(d, speed));
+                v.motor_speed = speed;
+                if (k + 1 == kMostExcursions) v.more = static_cast<int>(over.size() - kMostExcursions);
+            }
+        }
+    }
+
     void check_limits() {
+        check_drive_limits();
         const RobotParameters& p = model.parameters();
         check_rate_limit(p.max_velocity, ViolationKind::velocity, [](const MotionState& s) { return s.qd; });
         check_rate_limit(p.max_acceleration, ViolationKind::acceleration, [](const MotionState& s) { return s.qdd; });
         check_rate_limit(p.max_torque, ViolationKind::torque, [](const MotionState& s) { return s.tau; });
+    }
+
+    std::array<DriveSizing, 2>* m_drives = nullptr;  // where measure() adds the drive figures
+    Vec2 max_joint_inertia = Vec2::Zero();           // largest M_jj(q) so far [kg m^2]
+
+    // Sums here, made into RMS, means and ratios by check_plan.
+    void measure_drives(std::array<DriveSizing, 2>& out) {
+        for (int j = 0; j < 2; ++j) {
+            DriveSizing& z = out[static_cast<size_t>(j)];
+            const DriveParameters& d = model.drive(j);
+            auto peak = [&](auto f) {
+                const Extremum e = scan.maximum(where_solvable(f));
+                return e;
+            };
+            const Extremum tm = peak([j](const MotionState& s) { return std::abs(s.tau_m[j]); });
+            if (tm.found()) z.peak_torque = std::max(z.peak_torque, tm.value);
+            const Extremum ratio = peak([j, &d](const MotionState& s) { return curve_ratio(d, s, j); });
+            if (ratio.found() && ratio.value > z.peak_ratio) {
+                z.peak_ratio = ratio.value;
+                z.peak_ratio_time = ratio.t;
+                z.peak_ratio_speed = std::abs(segment_state(trajectory, model, index, ratio.t).w_m[j]);
+            }
+            const Extremum w = peak([j](const MotionState& s) { return std::abs(s.w_m[j]); });
+            if (w.found()) z.peak_speed = std::max(z.peak_speed, w.value);
+            const Extremum pw = peak([j](const MotionState& s) { return std::abs(s.tau_m[j] * s.w_m[j]); });
+            if (pw.found()) z.peak_power = std::max(z.peak_power, pw.value);
+            z.rms_torque += scan.integral(where_solvable([j](const MotionState& s) { return s.tau_m[j] * s.tau_m[j]; }));
+            z.mean_power += scan.integral_of_magnitude(where_solvable([j](const MotionState& s) { return s.tau_m[j] * s.w_m[j]; }));
+            const Extremum inertia = peak([this, j](const MotionState& s) { return mass_matrix(model, s.q)(j, j); });
+            if (inertia.found()) max_joint_inertia[j] = std::max(max_joint_inertia[j], inertia.value);
+        }
     }
 
     void measure(PlanMetrics& m) {
@@ -151,6 +212,7 @@ struct SegmentJudge {
             m.rms_tau[j] += scan.integral(where_solvable([j](const MotionState& s) { return s.tau[j] * s.tau[j]; }));
             m.energy[j] += scan.integral_of_magnitude(where_solvable([j](const MotionState& s) { return s.tau[j] * s.qd[j]; }));
         }
+        if (model.has_drives()) measure_drives(*m_drives);
         const Extremum det = scan.minimum(where_solvable([this](const MotionState& s) {
             return std::abs(jacobian_determinant(model, s.q));
         }));
@@ -177,9 +239,13 @@ MotionState segment_state(const Trajectory& trajectory, const RobotModel& model,
     m.tip = s.x;
     m.solvable = s.solvable;
     m.tau = s.solvable ? inverse_dynamics(model, s.q, s.qd, s.qdd) : Vec2::Constant(kNaN);
+    if (model.has_drives()) {
+        m.w_m = motor_speeds(model, s.qd);
+        m.tau_m = s.solvable ? motor_torques(model, s.q, s.qd, s.qdd) : Vec2::Constant(kNaN);
+    }
     // A motion whose rates overflow is beyond every limit, not without one.
     if (s.solvable)
-        for (Vec2* v : {&m.qd, &m.qdd, &m.tau})
+        for (Vec2* v : {&m.qd, &m.qdd, &m.tau, &m.w_m, &m.tau_m})
             for (int j = 0; j < 2; ++j)
                 if (!std::isfinite((*v)[j])) (*v)[j] = std::numeric_limits<double>::infinity();
     return m;
@@ -190,14 +256,31 @@ PlanReport check_plan(const Trajectory& trajectory, const RobotModel& model) {
     PlanMetrics& m = report.metrics;
     m.duration = trajectory.duration();
     m.min_abs_det_j = std::numeric_limits<double>::infinity();
+    std::array<DriveSizing, 2> drives{};
+    Vec2 joint_inertia = Vec2::Zero();
     for (size_t i = 0; i < trajectory.segments().size(); ++i) {
         const Segment& segment = trajectory.segments()[i];
         if (segment.blended && (report.blended.empty() || report.blended.back() != segment.index))
             report.blended.push_back(segment.index);
         SegmentJudge judge(trajectory, model, i, report.violations);
+        judge.m_drives = &drives;
         judge.check_geometry();
         judge.check_limits();
         judge.measure(m);
+        joint_inertia = joint_inertia.cwiseMax(judge.max_joint_inertia);
+    }
+    if (model.has_drives()) {
+        for (int j = 0; j < 2; ++j) {
+            DriveSizing& z = drives[static_cast<size_t>(j)];
+            const DriveParameters& d = model.drive(j);
+            z.rated_torque = d.rated_torque;
+            z.rms_torque = m.duration > 0.0 ? std::sqrt(z.rms_torque / m.duration) : 0.0;
+            z.mean_power = m.duration > 0.0 ? z.mean_power / m.duration : 0.0;
+            z.rms_ratio = z.rms_torque / d.rated_torque;
+            const double reflected = d.gear_ratio * d.gear_ratio * d.rotor_inertia;
+            z.inertia_ratio = reflected > 0.0 ? joint_inertia[j] / reflected : std::numeric_limits<double>::infinity();
+        }
+        report.drives = drives;
     }
     if (!std::isfinite(m.min_abs_det_j)) m.min_abs_det_j = 0.0;
     if (m.duration > 0.0) m.rms_tau = (m.rms_tau / m.duration).cwiseSqrt();
@@ -241,6 +324,14 @@ std::string Violation::describe() const {
         case ViolationKind::singularity:
             out << "the path passes through a singularity near " << point_text(point) << " at t = " << time
                 << " s (theta2 within " << rad_to_deg(value) << " deg of the singular pose); use a joint move";
+            break;
+        case ViolationKind::motor_torque:
+            out << "joint " << joint + 1 << " motor torque limit: " << value << " N m against the peak torque-speed curve's "
+                << limit << " N m at " << motor_speed * 60.0 / (2.0 * kPi) << " rpm (the worst point), " << span();
+            break;
+        case ViolationKind::motor_speed:
+            out << "joint " << joint + 1 << " motor speed limit: " << value * 60.0 / (2.0 * kPi) << " rpm against "
+                << limit * 60.0 / (2.0 * kPi) << " rpm " << span();
             break;
         default:
             out << "joint " << joint + 1 << " " << to_string(kind) << ": " << (angular ? rad_to_deg(value) : value) << " "

@@ -58,6 +58,12 @@ std::string simulation_failure(const SimulationResult& sim);
 /// The simulation's line of the report: controller, rows, steps, tip error, energy drift.
 void print_simulation_report(std::ostream& log, const Controller& controller, const SimulationResult& sim);
 
+/// One drive's sizing figures as check prints them ("peak |tau_m| 1.2 N m, peak/curve 0.93 at 3100 rpm ...").
+std::string describe_sizing(const DriveSizing& sizing);
+/// "joint 1 motor overheats: RMS motor torque ... against its rated ..." for the first drive whose RMS
+/// torque over the repeated cycle is above its rated torque; "" when none is.
+std::string overheating_message(const PlanReport& report);
+
 /// "plan infeasible: <the first violation, placed in the file> (and N more)".
 std::string infeasible_message(const Task& task, const PlanReport& report);
 

@@ -23,6 +23,8 @@ struct MotionState {
     Vec2 q = Vec2::Zero(), qd = Vec2::Zero(), qdd = Vec2::Zero();  ///< [rad], [rad/s], [rad/s^2]
     Vec2 tau = Vec2::Zero();  ///< inverse-dynamics torque [N m] (NaN where not solvable)
     Vec2 tip = Vec2::Zero();  ///< the tip point the motion asks for [m] (the path point; FK(q) for joint moves)
+    /// With drives (else zero): motor speed w_m = N qd [rad/s] and motor torque tau_m [N m] (motor_torques).
+    Vec2 w_m = Vec2::Zero(), tau_m = Vec2::Zero();
     /// q solves the asked tip point geometrically (false: beyond reach or inside the inner hole; q is
     /// then the nearest pose, and qd, qdd, tau mean nothing).
     bool solvable = true;
