@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <sstream>
 
+#include "scarasim/app/run.hpp"
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/task_file.hpp"
 #include "scarasim/model/drive.hpp"
 #include "scarasim/model/dynamics.hpp"
 #include "scarasim/motion/motion_geometry.hpp"
+#include "scarasim/motion/plan_check.hpp"
 #include "scarasim/motion/planner.hpp"
 #include "scarasim/sim/simulation.hpp"
 #include "test_support.hpp"
@@ -202,6 +205,165 @@ TEST(Drive, ReflectedRotorInertiaSlowsThePlant) {
     const Mat2 mm = mass_matrix(model, q) + 2.0 * Mat2::Identity();
     const Vec2 expected = mm.inverse() * Vec2(50.0, 20.0);
     EXPECT_NEAR((m.qdd - expected).norm(), 0.0, 1e-12 * expected.norm());
+}
+
+const char* kDriveYamlForCheck = R"(name: drives
+robot:
+  preset: irb910sc-0.55
+  drives:
+    - {gear_ratio: 80, rotor_inertia: 0.39e-4, efficiency: 0.8, torque_speed: [[0, 3.8], [4000, 3.8], [6000, 2.0]],
+       rated_torque: 1.27, max_speed: 6000}
+    - {gear_ratio: 50, rotor_inertia: 0.16e-4, efficiency: 0.8, torque_speed: [[0, 2.23]], rated_torque: 0.637, max_speed: 6000}
+motion:
+  - {type: joint, to: {q: [40, 60]}, duration: 1}
+)";
+
+// A quintic joint move from (0.2, 0.9) rad by `delta` in 1 s on the 0.55 preset, with the given drives.
+struct JointMovePlan {
+    RobotModel model;
+    Trajectory trajectory;
+};
+JointMovePlan joint_move(const std::array<DriveParameters, 2>& drives, Vec2 delta, double joint_coulomb = 1.0) {
+    RobotParameters p = test::preset_parameters();
+    p.payload = 3.0;
+    p.friction.viscous = Vec2(0.5, 0.2);
+    p.friction.coulomb = Vec2(1.0, 0.4) * joint_coulomb;
+    p.drives = drives;
+    RobotModel model(p);
+    PoseTarget start;
+    start.q = Vec2(0.2, 0.9);
+    MotionSpec m;
+    m.type = MotionType::joint;
+    m.to.q = Vec2(0.2, 0.9) + delta;
+    m.duration = 1.0;
+    m.profile = ProfileKind::quintic;
+    validate_motion(model, start, {m});
+    Trajectory t = plan_motion(model, resolve_start(model, start), {m});
+    return {model, t};
+}
+
+std::array<DriveParameters, 2> catalogue_drives() {
+    DriveParameters d1 = hand_drive(), d2 = hand_drive();
+    d1.gear_ratio = 80.0;
+    d1.rotor_inertia = 0.39e-4;
+    d1.efficiency = 0.8;
+    d1.torque_speed = {{0.0, 3.8}, {4000 * kRpm, 3.8}, {6000 * kRpm, 2.0}};
+    d1.rated_torque = 1.27;
+    d2.gear_ratio = 50.0;
+    d2.rotor_inertia = 0.16e-4;
+    d2.efficiency = 0.8;
+    d2.torque_speed = {{0.0, 2.23}, {4000 * kRpm, 2.23}, {6000 * kRpm, 1.1}};
+    d2.rated_torque = 0.637;
+    return {d1, d2};
+}
+
+TEST(DriveCheck, MotorSpeedLimitIsJudgedAtThePeakOfTheMotion) {
+    std::array<DriveParameters, 2> drives = catalogue_drives();
+    drives[0].max_speed = 1000 * kRpm;
+    const JointMovePlan plan = joint_move(drives, Vec2(1.0, 0.0));
+    const PlanReport r = check_plan(plan.trajectory, plan.model);
+    ASSERT_EQ(r.violations.size(), 1u);
+    const Violation& v = r.violations[0];
+    EXPECT_EQ(v.kind, ViolationKind::motor_speed);
+    EXPECT_EQ(v.joint, 0);
+    // Quintic: peak qd = 15/8 delta / T = 1.875 rad/s at t = T/2, w_m = 80 * 1.875 = 150 rad/s.
+    EXPECT_NEAR(v.value, 150.0, 1e-6);
+    EXPECT_NEAR(v.worst_time, 0.5, 1e-5);
+    EXPECT_NEAR(v.limit, 1000 * kRpm, 1e-9);
+    EXPECT_NE(v.describe().find("motor speed limit: 1432 rpm against 1000 rpm"), std::string::npos) << v.describe();
+}
+
+// The sizing figures against sums over a fine sampling of plan.csv's own columns (tau_m, w_m).
+// (Without Coulomb friction: its tanh over 1e-3 rad/s at the start and the end is not resolved by the
+// scan's grid, which is refined by joint steps; the RMS figures then agree to ~1e-4 only.)
+TEST(DriveCheck, SizingFiguresAgreeWithAFineSampling) {
+    std::array<DriveParameters, 2> drives = catalogue_drives();
+    for (DriveParameters& d : drives) d.coulomb = 0.0;
+    const JointMovePlan plan = joint_move(drives, Vec2(1.5, -1.2), 0.0);
+    const PlanReport r = check_plan(plan.trajectory, plan.model);
+    ASSERT_TRUE(r.feasible());
+    ASSERT_TRUE(r.drives.has_value());
+    const std::vector<PlanRow> rows = sample_plan(plan.trajectory, plan.model, 200000.0);
+    for (int j = 0; j < 2; ++j) {
+        double sq = 0.0, power = 0.0, peak = 0.0, peak_power = 0.0, ratio = 0.0, speed = 0.0, inertia = 0.0;
+        for (size_t k = 0; k + 1 < rows.size(); ++k) {
+            const PlanRow &a = rows[k], &b = rows[k + 1];
+            const double dt = b.sample.t - a.sample.t;
+            sq += 0.5 * dt * (a.tau_m[j] * a.tau_m[j] + b.tau_m[j] * b.tau_m[j]);
+            power += 0.5 * dt * (std::abs(a.tau_m[j] * a.w_m[j]) + std::abs(b.tau_m[j] * b.w_m[j]));
+        }
+        for (const PlanRow& row : rows) {
+            peak = std::max(peak, std::abs(row.tau_m[j]));
+            peak_power = std::max(peak_power, std::abs(row.tau_m[j] * row.w_m[j]));
+            ratio = std::max(ratio, std::abs(row.tau_m[j]) / peak_torque(plan.model.drive(j), row.w_m[j]));
+            speed = std::max(speed, std::abs(row.w_m[j]));
+            inertia = std::max(inertia, mass_matrix(plan.model, row.sample.q)(j, j));
+        }
+        const DriveSizing& z = (*r.drives)[static_cast<size_t>(j)];
+        const DriveParameters& d = plan.model.drive(j);
+        EXPECT_NEAR(z.rms_torque, std::sqrt(sq / 1.0), 1e-6 * z.rms_torque) << "joint " << j;
+        EXPECT_NEAR(z.rms_ratio, z.rms_torque / d.rated_torque, 1e-15);
+        EXPECT_NEAR(z.mean_power, power, 1e-6 * z.mean_power);
+        EXPECT_NEAR(z.peak_torque, peak, 1e-6 * peak);
+        EXPECT_NEAR(z.peak_power, peak_power, 1e-6 * peak_power);
+        EXPECT_NEAR(z.peak_ratio, ratio, 1e-6 * ratio);
+        EXPECT_NEAR(z.peak_speed, speed, 1e-6 * speed);
+        EXPECT_NEAR(z.inertia_ratio, inertia / (d.gear_ratio * d.gear_ratio * d.rotor_inertia), 1e-6 * z.inertia_ratio);
+        EXPECT_FALSE(z.overheats());
+    }
+}
+
+TEST(DriveCheck, MotorTorqueAboveTheCurveNamesItsSpeedAndTime) {
+    std::array<DriveParameters, 2> drives = catalogue_drives();
+    drives[1].torque_speed = {{0.0, 2.23}, {200 * kRpm, 2.23}, {600 * kRpm, 0.1}};
+    drives[1].rated_torque = 0.1;
+    const JointMovePlan plan = joint_move(drives, Vec2(1.5, -1.2));
+    const PlanReport r = check_plan(plan.trajectory, plan.model);
+    ASSERT_FALSE(r.violations.empty());
+    const Violation& v = r.violations[0];
+    EXPECT_EQ(v.kind, ViolationKind::motor_torque);
+    EXPECT_EQ(v.joint, 1);
+    const TrajectorySample s = plan.trajectory.sample(v.worst_time);
+    const double w = std::abs(50.0 * s.qd[1]);
+    EXPECT_NEAR(v.motor_speed, w, 1e-9 * w);
+    EXPECT_NEAR(v.value, std::abs(motor_torques(plan.model, s.q, s.qd, s.qdd)[1]), 1e-9);
+    EXPECT_NEAR(v.limit, peak_torque(drives[1], w), 1e-12);
+    EXPECT_GT(v.value, v.limit);
+    // The worst point is the largest ratio of a fine sampling.
+    double worst = 0.0, at = 0.0;
+    for (const PlanRow& row : sample_plan(plan.trajectory, plan.model, 100000.0)) {
+        const double ratio = std::abs(row.tau_m[1]) / peak_torque(drives[1], row.w_m[1]);
+        if (ratio > worst) worst = ratio, at = row.sample.t;
+    }
+    EXPECT_NEAR(v.worst_time, at, 2e-5);
+    EXPECT_NEAR(v.value / v.limit, worst, 1e-6 * worst);
+}
+
+TEST(DriveCheck, AnRmsTorqueAboveRatedFailsCheckWithExitOne) {
+    std::array<DriveParameters, 2> drives = catalogue_drives();
+    const JointMovePlan plan = joint_move(drives, Vec2(1.5, -1.2));
+    const double rms = (*check_plan(plan.trajectory, plan.model).drives)[0].rms_torque;
+    drives[0].rated_torque = 0.99 * rms;
+    const JointMovePlan hot = joint_move(drives, Vec2(1.5, -1.2));
+    const PlanReport r = check_plan(hot.trajectory, hot.model);
+    EXPECT_TRUE(r.feasible());
+    EXPECT_EQ(r.overheating_joint(), 0);
+    drives[0].rated_torque = 1.01 * rms;
+    const JointMovePlan cool = joint_move(drives, Vec2(1.5, -1.2));
+    EXPECT_EQ(check_plan(cool.trajectory, cool.model).overheating_joint(), -1);
+}
+
+TEST(DriveCheck, CheckExitsOneWhenAMotorOverheats) {
+    std::string text = kDriveYamlForCheck;
+    std::ostringstream log;
+    const RunResult ok = check_task(parse_task(text, "d.yaml", TaskFormat::yaml), log);
+    EXPECT_EQ(ok.exit_code, 0) << ok.error;
+    EXPECT_NE(log.str().find("drive 1: peak |tau_m|"), std::string::npos) << log.str();
+    const size_t at = text.find("rated_torque: 1.27");
+    text.replace(at, 18, "rated_torque: 0.01");
+    const RunResult hot = check_task(parse_task(text, "d.yaml", TaskFormat::yaml), log);
+    EXPECT_EQ(hot.exit_code, 1);
+    EXPECT_NE(hot.error.find("joint 1 motor overheats: RMS motor torque"), std::string::npos) << hot.error;
 }
 
 const char* kDriveYaml = R"(name: drives
