@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "scarasim/app/run.hpp"
@@ -41,8 +43,12 @@ TEST(Drive, MotorTorqueByHandInBothDirectionsOfPowerFlow) {
     EXPECT_NEAR(motor_torque(d, 20.0, 2.0, 100.0, 1e-3), 4.22, 1e-12);
     // Back-driven (tau qd < 0): tau eta / N = -20 * 0.5 / 10 = -1.
     EXPECT_NEAR(motor_torque(d, -20.0, 2.0, 100.0, 1e-3), 0.1 + 0.02 + 0.1 - 1.0, 1e-12);
-    // At rest the gear is motoring: tau / (N eta), no friction.
-    EXPECT_NEAR(motor_torque(d, -20.0, 0.0, 0.0, 1e-3), -4.0, 1e-12);
+    // At rest an ideal gear, k = N: -20 / 10; no friction.
+    EXPECT_NEAR(motor_torque(d, -20.0, 0.0, 0.0, 1e-3), -2.0, 1e-12);
+    // Within the smoothing of the switch: qd = 1e-3 = s, sigma = tanh(1) for a positive tau.
+    const double sigma = std::tanh(1.0);
+    EXPECT_NEAR(motor_torque(d, 20.0, 1e-3, 0.0, 1e-3) - motor_friction(d, 1e-3, 1e-3),
+                20.0 / (10.0 * std::pow(0.5, sigma)), 1e-12);
     // Within the smoothing: c tanh(0.5) at qd = 0.5e-3 rad/s.
     EXPECT_NEAR(motor_torque(d, 0.0, 0.5e-3, 0.0, 1e-3), 1e-3 * 5e-3 + 0.1 * std::tanh(0.5), 1e-15);
     EXPECT_DOUBLE_EQ(motor_speed(d, 2.0), 20.0);
@@ -50,9 +56,9 @@ TEST(Drive, MotorTorqueByHandInBothDirectionsOfPowerFlow) {
 
 TEST(Drive, LoadTorqueInvertsTheGear) {
     const DriveParameters d = hand_drive();
-    EXPECT_DOUBLE_EQ(load_torque(d, 4.0, 2.0), 20.0);   // N eta tau_g
-    EXPECT_DOUBLE_EQ(load_torque(d, -1.0, 2.0), -20.0);  // N tau_g / eta
-    EXPECT_DOUBLE_EQ(load_torque(d, -1.0, 0.0), -5.0);   // at rest: motoring
+    EXPECT_DOUBLE_EQ(load_torque(d, 4.0, 2.0, 1e-3), 20.0);    // N eta tau_g
+    EXPECT_DOUBLE_EQ(load_torque(d, -1.0, 2.0, 1e-3), -20.0);  // N tau_g / eta
+    EXPECT_DOUBLE_EQ(load_torque(d, -1.0, 0.0, 1e-3), -10.0);  // at rest: N
 }
 
 TEST(Drive, PeakCurveIsPiecewiseLinearInTheSpeedsMagnitude) {
@@ -119,7 +125,7 @@ TEST(Drive, ForwardDynamicsUnderTheMotorTorquesAMotionNeedsReturnsIt) {
             EXPECT_NEAR((m.qdd - qdd).norm(), 0.0, 1e-8 * (1.0 + qdd.norm())) << "eta " << eta << " " << "q " << q.transpose() << " qd " << qd.transpose();
             EXPECT_NEAR((m.tau - tau).norm(), 0.0, 1e-8 * (1.0 + tau.norm()));
         }
-        EXPECT_GT(back_driven, 100);  // both modes were exercised
+        EXPECT_GT(back_driven, 100);  // both directions of power flow were exercised
     }
 }
 
@@ -127,7 +133,9 @@ TEST(Drive, ForwardDynamicsUnderTheMotorTorquesAMotionNeedsReturnsIt) {
 // loss |tau qd| (1 / eta - 1) when the motor drives, |tau qd| (1 - eta) when the load drives back. The
 // rotor's kinetic energy is differentiated numerically along a motion.
 TEST(Drive, MotorPowerIsLoadPowerPlusRotorEnergyRatePlusLosses) {
-    const RobotModel model(driven_arm(0.7));
+    RobotParameters p = driven_arm(0.7);
+    p.friction.coulomb_smoothing = 1e-7;  // the switch of the gear's ratio sharp at these speeds
+    const RobotModel model(p);
     const double s = model.friction().coulomb_smoothing;
     auto q_of = [](double t) { return Vec2(1.2 * std::sin(3.0 * t), -0.8 * std::cos(2.0 * t) + 0.3); };
     const double h = 1e-5;
@@ -157,6 +165,18 @@ TEST(Drive, MotorPowerIsLoadPowerPlusRotorEnergyRatePlusLosses) {
     }
     EXPECT_GT(modes[0], 3);
     EXPECT_GT(modes[1], 3);
+}
+
+TEST(Drive, TheGearDissipatesAtEverySpeedEvenWhereItsSwitchIsSmoothed) {
+    const DriveParameters d = hand_drive();
+    for (double qd : {-3e-3, -1e-3, -1e-4, 0.0, 1e-4, 1e-3, 3e-3, 1.0})
+        for (double tau : {-5.0, 5.0}) {
+            // Input power tau_g w_m against the output tau qd, tau_g = tau / k (no rotor, no friction).
+            const double tau_g = tau / gear_ratio_of_torque(d, tau > 0.0, qd, 1e-3);
+            const double in = tau_g * d.gear_ratio * qd, out = tau * qd;
+            if (out >= 0.0) EXPECT_GE(in, out - 1e-15) << qd;  // motoring: the motor gives at least the load's power
+            else EXPECT_LE(-in, -out + 1e-15) << qd;             // back-driven: the motor gets at most what the load gives
+        }
 }
 
 TEST(Drive, SimulationUnderFeedforwardFollowsThePlanThroughTheGears) {
@@ -462,6 +482,93 @@ TEST(DriveTaskFile, BadDrivesAreLocatedErrors) {
     expect_refused(replaced(i, "torque_speed = 0, 0.9", "torque_speed = 0, 0.9, 10"), TaskFormat::ini, "[drive2] torque_speed", 16,
                    "pairs");
     expect_refused(replaced(i, "[drive2]", "[drive3]"), TaskFormat::ini, "[drive3]", 13, "numbered 1 and 2");
+}
+
+}  // namespace
+}  // namespace scarasim
+
+namespace scarasim {
+namespace {
+
+// A line tracked by computed torque on the driven arm, rows at 10 kHz, with the given servo.
+SimulationRecord servo_run(std::optional<double> servo_rate, std::optional<double> counts, bool drives = true) {
+    RobotParameters p = test::preset_parameters();
+    p.payload = 3.0;
+    if (drives) {
+        std::array<DriveParameters, 2> d = catalogue_drives();
+        for (DriveParameters& x : d) x.max_speed = 6000 * kRpm;
+        p.drives = d;
+    }
+    const RobotModel model(p);
+    PoseTarget start;
+    start.xy = Vec2(0.40, 0.0);
+    start.elbow = Elbow::righty;
+    MotionSpec line;
+    line.type = MotionType::line;
+    line.to.xy = Vec2(0.20, 0.40);
+    line.speed = 1.0;
+    line.accel = 8.0;
+    validate_motion(model, start, {line});
+    static std::vector<Trajectory> keep;  // the controller holds a pointer
+    keep.push_back(plan_motion(model, resolve_start(model, start), {line}));
+    const Trajectory& traj = keep.back();
+    const Controller c(ControllerKind::computed_torque, model, Vec2(2500, 2500), Vec2(100, 100), &traj, traj.start_q());
+    SimulationOptions o;
+    o.duration = traj.duration();
+    o.rate = 10000.0;
+    o.servo_rate = servo_rate;
+    o.encoder_counts = counts;
+    SimulationRecord r = simulate(model, c, traj.start_q(), Vec2::Zero(), o);
+    EXPECT_TRUE(r.ok()) << r.error;
+    return r;
+}
+
+TEST(DigitalServo, TorqueIsHeldOnEachServoInterval) {
+    for (bool drives : {true, false}) {
+        const SimulationRecord r = servo_run(1000.0, std::nullopt, drives);
+        std::map<long, std::set<std::pair<double, double>>> by_interval;  // (k - 1 ms, k ms] -> torques
+        for (const SimRow& row : r.rows) {
+            const Vec2 tau = drives ? row.tau_m : row.tau;
+            by_interval[static_cast<long>(std::ceil(row.t * 1000.0 - 1e-6))].insert({tau[0], tau[1]});
+        }
+        ASSERT_GT(by_interval.size(), 100u);
+        int changed = 0;
+        std::pair<double, double> before{0.0, 0.0};
+        for (const auto& [k, torques] : by_interval) {
+            EXPECT_EQ(torques.size(), 1u) << "interval " << k << (drives ? " with" : " without") << " drives";
+            changed += *torques.begin() != before;
+            before = *torques.begin();
+        }
+        EXPECT_GT(changed, static_cast<int>(by_interval.size()) * 9 / 10);  // a new torque each instant
+    }
+}
+
+TEST(DigitalServo, TrackingErrorGrowsAsTheRateFalls) {
+    const double continuous = servo_run(std::nullopt, std::nullopt).max_e_xy;
+    double before = continuous;
+    for (double rate : {8000.0, 2000.0, 500.0}) {
+        const double e = servo_run(rate, std::nullopt).max_e_xy;
+        EXPECT_GT(e, 1.5 * before) << rate << " Hz";
+        before = e;
+    }
+}
+
+TEST(DigitalServo, ACoarseEncoderTracksWorse) {
+    const double fine = servo_run(2000.0, 1 << 22).max_e_xy;
+    const double coarse = servo_run(2000.0, 500).max_e_xy;
+    EXPECT_GT(coarse, 2.0 * fine);
+    // Position steps of 2 pi / (N counts) at joint 1: 1.57e-4 rad with 500 counts and N = 80.
+    EXPECT_GT(coarse, 0.5 * 1.57e-4 * 0.3);
+}
+
+TEST(DigitalServo, KeysAreReadAndChecked) {
+    const std::string base = "name: s\nmotion:\n  - {type: joint, to: {q: [10, 10]}, duration: 1}\nsimulate: {";
+    const Task t = parse_task(base + "servo_rate: 1000, encoder_counts: 4096}\n", "s.yaml", TaskFormat::yaml);
+    EXPECT_EQ(*t.simulate.integration.servo_rate, 1000.0);
+    EXPECT_EQ(*t.simulate.integration.encoder_counts, 4096.0);
+    expect_refused(base + "servo_rate: 0}\n", TaskFormat::yaml, "simulate.servo_rate", 4, "must be > 0");
+    expect_refused(base + "servo_rate: 100, encoder_counts: 10.5}\n", TaskFormat::yaml, "simulate.encoder_counts", 4, "whole number");
+    expect_refused(base + "encoder_counts: 4096}\n", TaskFormat::yaml, "simulate.encoder_counts", 4, "goes with simulate.servo_rate");
 }
 
 }  // namespace

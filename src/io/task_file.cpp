@@ -390,7 +390,19 @@ MotionSpec Reader::motion(const ConfigNode& n, const std::string& key) {
 
 void Reader::simulate(const ConfigNode& n) {
     keys(n, "simulate", {"controller", "gains", "duration", "rate", "rtol", "atol", "method", "initial", "controller_model",
-                         "max_rows"});
+                         "max_rows", "servo_rate", "encoder_counts"});
+    if (auto* v = n.find("servo_rate")) {
+        const double r = positive(*v, "simulate.servo_rate", "Hz");
+        if (r > 1e6) fail(*v, "simulate.servo_rate", format_number(r) + " Hz is more than 1e6");
+        task_.simulate.integration.servo_rate = r;
+    }
+    if (auto* v = n.find("encoder_counts")) {
+        const double c = positive(*v, "simulate.encoder_counts", "counts per motor revolution");
+        if (c != std::floor(c)) fail(*v, "simulate.encoder_counts", "'" + v->value + "' is not a whole number of counts");
+        if (!n.find("servo_rate"))
+            fail(*v, "simulate.encoder_counts", "goes with simulate.servo_rate: the continuous controller measures exactly");
+        task_.simulate.integration.encoder_counts = c;
+    }
     if (auto* v = n.find("max_rows")) {
         const double m = positive(*v, "simulate.max_rows", "rows");
         if (m != std::floor(m)) fail(*v, "simulate.max_rows", "'" + v->value + "' is not a whole number of rows");

@@ -73,15 +73,18 @@ double motor_friction(const DriveParameters& d, double qd, double smoothing) {
     return f;
 }
 
-double motor_torque(const DriveParameters& d, double tau, double qd, double qdd, double smoothing) {
-    const double n = d.gear_ratio, eta = d.efficiency;
-    const double transmitted = tau * qd >= 0.0 ? tau / (n * eta) : tau * eta / n;
-    return d.rotor_inertia * n * qdd + motor_friction(d, qd, smoothing) + transmitted;
+double gear_ratio_of_torque(const DriveParameters& d, bool positive, double qd, double smoothing) {
+    const double sigma = (positive ? 1.0 : -1.0) * std::tanh(qd / smoothing);  // +1 motoring, -1 back-driven
+    return d.gear_ratio * std::pow(d.efficiency, sigma);
 }
 
-double load_torque(const DriveParameters& d, double gear_input_torque, double qd) {
-    const double n = d.gear_ratio, eta = d.efficiency;
-    return gear_input_torque * qd >= 0.0 ? n * eta * gear_input_torque : n * gear_input_torque / eta;
+double motor_torque(const DriveParameters& d, double tau, double qd, double qdd, double smoothing) {
+    const double transmitted = tau == 0.0 ? 0.0 : tau / gear_ratio_of_torque(d, tau > 0.0, qd, smoothing);
+    return d.rotor_inertia * d.gear_ratio * qdd + motor_friction(d, qd, smoothing) + transmitted;
+}
+
+double load_torque(const DriveParameters& d, double gear_input_torque, double qd, double smoothing) {
+    return gear_ratio_of_torque(d, gear_input_torque >= 0.0, qd, smoothing) * gear_input_torque;
 }
 
 }  // namespace scarasim

@@ -104,28 +104,17 @@ DrivenMotion driven_forward_dynamics(const RobotModel& model, const Vec2& q, con
     }
     DrivenMotion best;
     double best_violation = std::numeric_limits<double>::infinity();
-    // Modes: bit j set = joint j back-driven (k = 1 / eta). A joint at rest is always motoring.
+    // Modes: bit j set = joint j's gear input torque tau_g negative (its ratio k for that sign).
     for (int mode = 0; mode < 4; ++mode) {
         Vec2 k;
-        bool possible = true;
-        for (int j = 0; j < 2; ++j) {
-            const bool back = (mode >> j) & 1;
-            if (back && qd[j] == 0.0) possible = false;
-            const DriveParameters& d = model.drive(j);
-            k[j] = d.gear_ratio * (back ? 1.0 / d.efficiency : d.efficiency);  // tau = k tau_g
-        }
-        if (!possible) continue;
+        for (int j = 0; j < 2; ++j) k[j] = gear_ratio_of_torque(model.drive(j), !((mode >> j) & 1), qd[j], s);
         const double a11 = m.m11 + k[0] * reflected[0], a22 = m.m22 + k[1] * reflected[1], a12 = m.m12;
         const Vec2 r = k.cwiseProduct(drive_torque) - h;
         const double inv_det = 1.0 / (a11 * a22 - a12 * a12);
         const Vec2 qdd((a22 * r[0] - a12 * r[1]) * inv_det, (a11 * r[1] - a12 * r[0]) * inv_det);
         const Vec2 tau_g = drive_torque - reflected.cwiseProduct(qdd);
-        double violation = 0.0;  // how far the signs disagree with the mode [N m rad/s]
-        for (int j = 0; j < 2; ++j) {
-            const bool back = (mode >> j) & 1;
-            const double power = tau_g[j] * qd[j];
-            violation += back ? std::max(power, 0.0) : std::max(-power, 0.0);
-        }
+        double violation = 0.0;  // how far tau_g's signs disagree with the mode [N m]
+        for (int j = 0; j < 2; ++j) violation += ((mode >> j) & 1) ? std::max(tau_g[j], 0.0) : std::max(-tau_g[j], 0.0);
         if (violation < best_violation) {
             best_violation = violation;
             best.qdd = qdd;

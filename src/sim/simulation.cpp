@@ -105,6 +105,7 @@ Vec2 ArmOde::saturate(const Vec2& tau, const Vec2& qd) const {
 }
 
 Vec2 ArmOde::applied_torque(double t, const Vec2& q, const Vec2& qd) const {
+    if (held_) return *held_;
     return saturate(controller_.torque(t, q, qd), qd);
 }
 
@@ -161,9 +162,14 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
         row.t = t;
         row.q = Vec2(y[0], y[1]);
         row.qd = Vec2(y[2], y[3]);
-        const Vec2 commanded = controller.torque(t, row.q, row.qd);
-        const Vec2 applied = ode.saturate(commanded, row.qd);
-        if (commanded != applied) result.saturated = true;
+        Vec2 applied;
+        if (ode.held()) {
+            applied = *ode.held();
+        } else {
+            const Vec2 commanded = controller.torque(t, row.q, row.qd);
+            applied = ode.saturate(commanded, row.qd);
+            if (commanded != applied) result.saturated = true;
+        }
         if (plant.has_drives()) {
             const DrivenMotion m = driven_forward_dynamics(plant, row.q, row.qd, applied);
             row.qdd = m.qdd;
@@ -196,12 +202,46 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
     // Where the commanded torque is not smooth, the integration stops exactly and restarts the method,
     // so that no step (and no multistep history) straddles the kink.
     // Breakpoints closer than 1e-9 s (relative) to the one before are one: CVODE cannot stop twice there.
-    std::vector<double> breaks;
+    // A digital servo's instants are breakpoints too (servo[i]: breaks[i] is one).
+    std::vector<std::pair<double, bool>> times;
     if (options.restart_at_breakpoints)
-        for (double b : controller.breakpoints())
-            if (b > 0.0 && b < options.duration && (breaks.empty() || b > breaks.back() + 1e-9 * std::max(1.0, b)))
-                breaks.push_back(b);
+        for (double b : controller.breakpoints()) times.emplace_back(b, false);
+    const bool digital = options.servo_rate.has_value();
+    if (digital)
+        for (long k = 1; k / *options.servo_rate < options.duration; ++k) times.emplace_back(k / *options.servo_rate, true);
+    std::sort(times.begin(), times.end());
+    std::vector<double> breaks;
+    std::vector<bool> servo;
+    for (const auto& [b, is_servo] : times) {
+        if (!(b > 0.0 && b < options.duration)) continue;
+        if (!breaks.empty() && b <= breaks.back() + 1e-9 * std::max(1.0, b)) {
+            if (is_servo) servo.back() = true;
+            continue;
+        }
+        breaks.push_back(b);
+        servo.push_back(is_servo);
+    }
     size_t next_break = 0;
+    // The servo: measures (quantised positions, differenced speed) and holds its torque.
+    const double resolution = options.encoder_counts ? 2.0 * kPi / *options.encoder_counts : 0.0;  // at the motor [rad]
+    Vec2 measured_before = Vec2::Zero();
+    auto servo_update = [&](double t, bool first) {
+        const Vec2 q(y[0], y[1]), qd(y[2], y[3]);
+        Vec2 q_m = q, qd_m = qd;
+        if (options.encoder_counts) {
+            for (int j = 0; j < 2; ++j) {
+                const double step = resolution / (plant.has_drives() ? plant.drive(j).gear_ratio : 1.0);
+                q_m[j] = std::round(q[j] / step) * step;
+            }
+            if (!first) qd_m = (q_m - measured_before) * *options.servo_rate;
+            measured_before = q_m;
+        }
+        const Vec2 commanded = controller.torque(t, q_m, qd_m);
+        const Vec2 applied = ode.saturate(commanded, qd);
+        if (commanded != applied) result.saturated = true;
+        ode.hold(applied);
+    };
+    if (digital) servo_update(0.0, true);
     // A root (a joint past its limit) ends the run: the event, and true.
     auto stop_at = [&](const CvodeIntegrator::Outcome outcome, double t, const int* signs) {
         if (outcome != CvodeIntegrator::Outcome::root) return false;
@@ -221,6 +261,7 @@ SimulationResult simulate(const RobotModel& plant, const Controller& controller,
         auto next_stop = [&] { return next_break < breaks.size() ? breaks[next_break] : options.duration; };
         if (!breaks.empty()) integrator.set_stop_time(next_stop());
         auto pass_break = [&](double t) {
+            if (servo[next_break]) servo_update(t, false);
             integrator.restart(t, y);
             ++next_break;
             integrator.set_stop_time(next_stop());

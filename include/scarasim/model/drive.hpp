@@ -1,7 +1,8 @@
 // A joint's drive train: a motor behind a gear of ratio N (README "Drive trains").
 //   motor speed   w_m = N qd                                                    [rad/s]
-//   motor torque  tau_m = J_m N qdd + b_m w_m + c_m tanh(w_m / eps) + tau / (N eta)   when tau qd >= 0
+//   motor torque  tau_m = J_m N qdd + b_m w_m + c_m tanh(w_m / eps) + tau / (N eta)   when tau qd > 0
 //                 tau_m = J_m N qdd + b_m w_m + c_m tanh(w_m / eps) + tau eta / N     when tau qd < 0
+// (the switch smoothed over |qd| ~ s: gear_ratio_of_torque)
 // with tau the load torque the gear delivers to the link (the arm's inverse dynamics, joint friction
 // included) and eps = N s, s the joint friction's Coulomb smoothing [rad/s]: the motor's Coulomb friction
 // is smoothed over the same joint speed as the joint's own.
@@ -47,13 +48,21 @@ inline double motor_speed(const DriveParameters& drive, double qd) { return driv
 /// smoothing [rad/s].
 double motor_friction(const DriveParameters& drive, double qd, double smoothing);
 
-/// The motor torque for load torque tau at joint speed qd and acceleration qdd (the header's equation)
-/// [N m]; `smoothing` is the joint friction's Coulomb smoothing s [rad/s].
+/// The torque ratio of the gear, load torque over its input torque, for an input torque of that sign
+/// (`positive`) at joint speed qd: k = N eta^sigma, sigma = sgn(tau_g) tanh(qd / s). For |qd| >> s it is
+/// N eta when the motor drives the load (tau_g qd > 0) and N / eta when the load drives back; at rest N
+/// (an ideal gear). The switch with the direction of power flow is smoothed over the joint speed s as
+/// Coulomb friction is (the ODE stays Lipschitz: a digital servo's held torque at a reversal would
+/// otherwise chatter on the switch); the gear dissipates at every speed (k <= N motoring, >= N back).
+double gear_ratio_of_torque(const DriveParameters& drive, bool positive, double qd, double smoothing);
+
+/// The motor torque for load torque tau at joint speed qd and acceleration qdd [N m]:
+/// J_m N qdd + motor_friction + tau / k, k = gear_ratio_of_torque for tau's sign (tau / (N eta) motoring,
+/// tau eta / N back-driven, away from rest); `smoothing` is the joint friction's Coulomb smoothing s [rad/s].
 double motor_torque(const DriveParameters& drive, double tau, double qd, double qdd, double smoothing);
 
 /// The load torque the gear delivers for the motor-side torque at the gear's input
-/// tau_g = tau_m - J_m N qdd - friction: N eta tau_g when tau_g qd >= 0 (the motor drives), N tau_g / eta
-/// when not (the load drives back) [N m].
-double load_torque(const DriveParameters& drive, double gear_input_torque, double qd);
+/// tau_g = tau_m - J_m N qdd - friction: k tau_g, k = gear_ratio_of_torque for tau_g's sign [N m].
+double load_torque(const DriveParameters& drive, double gear_input_torque, double qd, double smoothing);
 
 }  // namespace scarasim

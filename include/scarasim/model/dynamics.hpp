@@ -48,9 +48,10 @@ struct DrivenMotion {
 /// With drives: forward dynamics under motor torques tau_m [N m]. Solves
 ///   M(q) qdd + b(q, qd) + g(q) + tau_f(qd) = tau,
 ///   tau_j = load_torque(drive_j, tau_m_j - J_m N qdd_j - motor_friction_j(qd_j), qd_j),
-/// i.e. per mode k_j = eta_j (the motor drives the load, tau_j qd_j >= 0) or 1 / eta_j (the load drives
-/// back): (M + diag(k N^2 J_m)) qdd = diag(k N) (tau_m - friction_m) - b - g - tau_f, taking the mode
-/// pair whose tau agrees with its signs (unique: the map is piecewise linear with P-matrix pieces).
+/// i.e. per sign of each gear input torque tau_g, k_j = gear_ratio_of_torque (N eta when the motor drives
+/// the load, N / eta when the load drives back, away from rest):
+/// (M + diag(k N J_m)) qdd = diag(k) (tau_m - friction_m) - b - g - tau_f, taking the sign pair that
+/// agrees with the tau_g it gives (unique: the map is piecewise linear with P-matrix pieces).
 /// With eta = 1 this is the arm with N^2 J_m on M's diagonal, N^2 b_m added to the viscous and N c_m
 /// to the Coulomb friction of the joint (joint-side equivalents of the motor-side losses).
 DrivenMotion driven_forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& motor_torque);

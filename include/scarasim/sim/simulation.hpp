@@ -31,12 +31,18 @@ public:
     Vec2 applied_torque(double t, const Vec2& q, const Vec2& qd) const;
     /// tau clamped to the plant's max_torque [N m] (with drives: a motor torque to the peak curve at qd).
     Vec2 saturate(const Vec2& tau, const Vec2& qd = Vec2::Zero()) const;
+    /// A digital servo's torque, applied (already saturated) until the next hold() instead of the
+    /// controller's; release() returns to the controller.
+    void hold(const Vec2& applied) { held_ = applied; }
+    void release() { held_.reset(); }
+    const std::optional<Vec2>& held() const { return held_; }
 
 private:
     const RobotModel& plant_;
     const Controller& controller_;
     bool limits_;
     double band_;
+    std::optional<Vec2> held_;
 };
 
 struct SimulationOptions {
@@ -58,6 +64,14 @@ struct SimulationOptions {
     /// stopped by it (measured: about 2000 rtol for a time-optimal plan under open-loop feedforward,
     /// converging with rtol), and far below what a hard stop means mechanically.
     std::optional<double> joint_limit_tolerance;
+    /// A digital servo [Hz]: the controller's torque is computed at t_k = k / servo_rate from the state it
+    /// measures and held until t_(k+1) (zero-order hold); the integration stops and restarts at each t_k.
+    /// Unset: the continuous controller.
+    std::optional<double> servo_rate;
+    /// With servo_rate: the servo measures positions quantised to 2 pi / (N counts) [rad] (N the gear
+    /// ratio, 1 without drives: counts per motor revolution) and the speed as the difference of its last
+    /// two measurements times servo_rate (at t = 0: the initial speed). Unset: exact positions and speeds.
+    std::optional<double> encoder_counts;
 };
 
 /// The tolerance a simulation with these options uses [rad].
