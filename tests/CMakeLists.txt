@@ -23,12 +23,18 @@ add_executable(scarasim_tests
   test_output_safety.cpp
   test_io.cpp
   test_workspace.cpp
+  test_plots.cpp
   test_batch.cpp
   test_control.cpp
   test_fuzz_corpus.cpp
   test_drives.cpp
+  test_sweep.cpp
+  test_json_hash.cpp
+  test_analysis.cpp
+  test_analysis_cli.cpp
 )
 target_link_libraries(scarasim_tests PRIVATE scarasim_cli GTest::gtest_main nlohmann_json::nlohmann_json scarasim_warnings)
+target_include_directories(scarasim_tests PRIVATE ${PROJECT_SOURCE_DIR}/src/io)  # test_json_hash.cpp: content_hash.hpp
 target_link_libraries(scarasim_tests PRIVATE ${SCARASIM_SUNDIALS})  # test_sundials_parts.cpp: SUNDIALS' headers
 target_compile_definitions(scarasim_tests PRIVATE
   SCARASIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" SCARASIM_BINARY="$<TARGET_FILE:scarasim>")
@@ -40,3 +46,9 @@ gtest_discover_tests(scarasim_tests DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES PROPER
 # The installed package: find_package(scarasim) from a consumer project, against an install prefix.
 add_test(NAME InstalledPackage.AConsumerProjectFindsAndUsesIt
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check_install.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+
+# scripts/slurm_submit.sh against a real Slurm: a single-node cluster started by scripts/slurm_local.sh
+# (as root; ~45 s with the cluster's start). Skipped (exit 77) when Slurm or munge is not installed.
+add_test(NAME SlurmArrays.MergedBatchEqualsTheUnshardedRun
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_arrays.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(SlurmArrays.MergedBatchEqualsTheUnshardedRun PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)

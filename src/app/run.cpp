@@ -20,12 +20,6 @@
 
 namespace scarasim {
 
-namespace {
-
-// About what a row of plan.csv and of sim.csv takes [bytes] (15 and 19 numbers of ~20 characters).
-constexpr double kPlanRowBytes = 300.0, kSimRowBytes = 380.0;
-
-// Refuses, before anything is written, an output of more rows than simulate.max_rows.
 void require_rows(const Task& task, const char* what, double rows, double bytes_per_row) {
     const double most = task.simulate.max_rows;
     if (rows <= most) return;
@@ -37,8 +31,6 @@ void require_rows(const Task& task, const char* what, double rows, double bytes_
                          " of CSV), more than simulate.max_rows = " + format_significant(most) +
                          "; lower simulate.rate or the duration, or raise simulate.max_rows");
 }
-
-}  // namespace
 
 TaskPlan plan_task(const Task& task, const RobotModel& model) {
     TaskPlan p;
@@ -133,7 +125,10 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
                                           : 0.0;
         require_rows(task, "the plan", plan_rows, kPlanRowBytes);
         if (planned.report.feasible()) require_rows(task, "the simulation", sim_rows, kSimRowBytes);
-        if (plots_on) recorder.emplace(static_cast<size_t>(plan_rows), static_cast<size_t>(sim_rows));
+        plot.animation = AnimationTiming::of(task.simulate.duration.value_or(planned.trajectory ? planned.trajectory->duration() : 0.0),
+                                             options.animate_speed);
+        if (plots_on)
+            recorder.emplace(static_cast<size_t>(plan_rows), static_cast<size_t>(sim_rows), plot.animation.frames);
         if (planned.trajectory) {
             result.plan = planned.report;
             plot.trajectory = &*planned.trajectory;
@@ -185,6 +180,8 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
     } else {
         try {
             plot.animate = options.animate;
+            plot.velocity_ellipses = options.velocity_ellipses;
+            plot.torque_free = setup && setup->controller.kind() == ControllerKind::none;
             if (recorder) plot.data = &recorder->data();
             result.plots = {"ok", "", render_run_plots(plot, result.output_dir)};
         } catch (const GnuplotError& e) {  // no gnuplot, or one that fails: the CSVs stand

@@ -7,6 +7,7 @@
 #include <ostream>
 #include <sstream>
 
+#include "scarasim/app/analysis_reports.hpp"
 #include "scarasim/core/error.hpp"
 #include "scarasim/io/output_files.hpp"
 #include "scarasim/model/kinematics.hpp"
@@ -17,32 +18,13 @@ namespace scarasim {
 
 namespace {
 
+void write_columns(JsonWriter& j, const std::string& file, const std::vector<std::string>& columns) {
+    j.begin_array(file);
+    for (const std::string& c : columns) j.begin_object().value("name", c).value("unit", csv_column_unit(c)).end_object();
+    j.end_array();
+}
 
 std::vector<double> vec(const Vec2& v) { return {v[0], v[1]}; }
-
-void write_robot(JsonWriter& j, const RobotParameters& p) {
-    j.begin_object("robot").value("name", p.name).begin_array("links");
-    for (const Link& l : p.links)
-        j.begin_object().value("length", l.length).value("com", l.com).value("mass", l.mass).value("inertia", l.inertia).end_object();
-    j.end_array()
-        .numbers("gravity", vec(p.gravity))
-        .value("payload", p.payload)
-        .numbers("joint_limits_min", vec(p.q_min))
-        .numbers("joint_limits_max", vec(p.q_max));
-    auto optional = [&](const char* key, const std::optional<Vec2>& v) {
-        if (v) j.numbers(key, vec(*v));
-        else j.null(key);
-    };
-    optional("max_velocity", p.max_velocity);
-    optional("max_acceleration", p.max_acceleration);
-    optional("max_torque", p.max_torque);
-    j.begin_object("friction")
-        .numbers("viscous", vec(p.friction.viscous))
-        .numbers("coulomb", vec(p.friction.coulomb))
-        .value("smoothing", p.friction.coulomb_smoothing)
-        .end_object()
-        .end_object();
-}
 
 void write_plots(JsonWriter& j, const PlotsOutcome& plots) {
     j.begin_object("plots").value("status", plots.status);
@@ -57,6 +39,18 @@ void write_plots(JsonWriter& j, const PlotsOutcome& plots) {
 
 }  // namespace
 
+std::string csv_column_unit(const std::string& column) {
+    static const std::pair<const char*, const char*> units[] = {
+        {"t", "s"},       {"q1", "rad"},     {"q2", "rad"},       {"qd1", "rad/s"},    {"qd2", "rad/s"},
+        {"qdd1", "rad/s^2"}, {"qdd2", "rad/s^2"}, {"tau1", "N m"}, {"tau2", "N m"},     {"x", "m"},
+        {"y", "m"},       {"xd", "m/s"},     {"yd", "m/s"},       {"det_j", "m^2"},    {"reachable", "1"},
+        {"energy", "J"},  {"q1_ref", "rad"}, {"q2_ref", "rad"},   {"x_ref", "m"},      {"y_ref", "m"},
+        {"e_xy", "m"},    {"w_m1", "rad/s"}, {"w_m2", "rad/s"},   {"tau_m1", "N m"},   {"tau_m2", "N m"}};
+    for (const auto& [name, unit] : units)
+        if (column == name) return unit;
+    return "";
+}
+
 std::string fmt(double v, int digits) {
     std::ostringstream out;
     out.precision(digits);
@@ -68,63 +62,138 @@ namespace {
 // The columns a drive adds at the end of plan.csv and sim.csv.
 const std::vector<std::string> kDriveColumns = {"w_m1", "w_m2", "tau_m1", "tau_m2"};
 
-std::vector<std::string> plan_columns(bool drives) {
-    std::vector<std::string> columns = {"t",  "q1", "q2", "qd1", "qd2", "qdd1",  "qdd2",     "tau1",
-                                        "tau2", "x", "y", "xd",  "yd",  "det_j", "reachable"};
-    if (drives) columns.insert(columns.end(), kDriveColumns.begin(), kDriveColumns.end());
+std::vector<std::string> with_drive_columns(std::vector<std::string> columns) {
+    columns.insert(columns.end(), kDriveColumns.begin(), kDriveColumns.end());
     return columns;
 }
 }  // namespace
+
+const std::vector<std::string>& plan_columns(bool drives) {
+    static const std::vector<std::string> plain = {"t",  "q1",   "q2", "qd1", "qd2", "qdd1", "qdd2",     "tau1",
+                                                   "tau2", "x", "y",  "xd",  "yd",  "det_j", "reachable"};
+    static const std::vector<std::string> driven = with_drive_columns(plain);
+    return drives ? driven : plain;
+}
+
+std::array<double, 19> plan_row_values(const PlanRow& r, const RobotModel& model) {
+    constexpr double empty = std::numeric_limits<double>::quiet_NaN();
+    const TrajectorySample& s = r.sample;
+    if (s.solvable)
+        return {s.t,    s.q[0], s.q[1],   s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0],  r.tau[1],  s.x[0],
+                s.x[1], s.xd[0], s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0, r.w_m[0], r.w_m[1], r.tau_m[0], r.tau_m[1]};
+    const Vec2 x = tip_position(model, s.q);
+    return {s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0],
+            x[1], empty, empty,  r.det_j, 0.0, empty, empty, empty, empty};
+}
 
 PlanCsv::PlanCsv(const std::string& path, const RobotModel& model, size_t expected_rows)
     : model_(model), csv_(path, plan_columns(model.has_drives()), expected_rows) {}
 
 void PlanCsv::row(const PlanRow& r) {
-    constexpr double empty = std::numeric_limits<double>::quiet_NaN();
-    const TrajectorySample& s = r.sample;
-    double values[19];
-    if (s.solvable) {
-        const double v[] = {s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1], s.xd[0],
-                            s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0, r.w_m[0], r.w_m[1], r.tau_m[0], r.tau_m[1]};
-        std::copy(std::begin(v), std::end(v), values);
-    } else {
-        const Vec2 x = tip_position(model_, s.q);
-        const double v[] = {s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0,
-                            empty, empty, empty, empty};
-        std::copy(std::begin(v), std::end(v), values);
-    }
-    csv_.row(values, model_.has_drives() ? 19 : 15);
+    const std::array<double, 19> values = plan_row_values(r, model_);
+    csv_.row(values.data(), model_.has_drives() ? 19 : 15);
 }
 
 void PlanCsv::commit() { csv_.commit(); }
 
-namespace {
-std::vector<std::string> sim_columns(bool with_reference, bool drives) {
-    std::vector<std::string> columns = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
-                                        "x", "y", "xd", "yd", "energy"};
-    if (with_reference) columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
-    if (drives) columns.insert(columns.end(), kDriveColumns.begin(), kDriveColumns.end());
-    return columns;
+const std::vector<std::string>& sim_columns(bool with_reference, bool drives) {
+    static const std::vector<std::string> plain = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
+                                                   "x", "y",  "xd", "yd",  "energy"};
+    static const std::vector<std::string> referenced = [] {
+        std::vector<std::string> columns = plain;
+        columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
+        return columns;
+    }();
+    static const std::vector<std::string> plain_driven = with_drive_columns(plain);
+    static const std::vector<std::string> referenced_driven = with_drive_columns(referenced);
+    return with_reference ? (drives ? referenced_driven : referenced) : (drives ? plain_driven : plain);
 }
-}  // namespace
+
+size_t sim_row_values(const SimRow& r, bool with_reference, bool drives, std::array<double, 23>& values) {
+    size_t n = 0;
+    for (double v : {r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
+                     r.xd[1], r.energy})
+        values[n++] = v;
+    if (with_reference)
+        for (double v : {r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy}) values[n++] = v;
+    if (drives)
+        for (double v : {r.w_m[0], r.w_m[1], r.tau_m[0], r.tau_m[1]}) values[n++] = v;
+    return n;
+}
 
 SimCsv::SimCsv(const std::string& path, bool with_reference, size_t expected_rows, bool drives)
     : with_reference_(with_reference), drives_(drives), csv_(path, sim_columns(with_reference, drives), expected_rows) {}
 
 void SimCsv::row(const SimRow& r) {
-    double values[23];
-    size_t n = 0;
-    for (double v : {r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
-                     r.xd[1], r.energy})
-        values[n++] = v;
-    if (with_reference_)
-        for (double v : {r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy}) values[n++] = v;
-    if (drives_)
-        for (double v : {r.w_m[0], r.w_m[1], r.tau_m[0], r.tau_m[1]}) values[n++] = v;
-    csv_.row(values, n);
+    std::array<double, 23> values;
+    const size_t n = sim_row_values(r, with_reference_, drives_, values);
+    csv_.row(values.data(), n);
 }
 
 void SimCsv::commit() { csv_.commit(); }
+
+void write_plan_json(JsonWriter& j, const Task& task, const PlanReport& report,
+                     const std::function<void(JsonWriter&, const Violation&)>& violation) {
+    // The figures of a plan are true only of a feasible one: an infeasible plan's are null.
+    const PlanMetrics& m = report.metrics;
+    const bool f = report.feasible();
+    auto figure = [&](const char* key, double v) {
+        if (f) j.value(key, v);
+        else j.null(key);
+    };
+    auto figures = [&](const char* key, const Vec2& v) {
+        if (f) j.numbers(key, vec(v));
+        else j.null(key);
+    };
+    j.begin_object("plan");
+    figure("duration", m.duration);
+    j.value("segments", static_cast<long>(task.motion.size()));
+    j.begin_array("blended");
+    for (int index : report.blended) j.value("", static_cast<long>(index));
+    j.end_array();
+    figure("path_length", m.path_length);
+    figures("peak_qd", m.peak_qd);
+    figures("peak_qdd", m.peak_qdd);
+    figures("peak_tau", m.peak_tau);
+    figures("rms_tau", m.rms_tau);
+    figures("peak_power", m.peak_power);
+    figures("energy", m.energy);
+    figure("min_abs_det_j", m.min_abs_det_j);
+    if (report.drives) {
+        // The sizing figures of each drive (README "Drive trains"), null for an infeasible plan.
+        if (!f) {
+            j.null("drives");
+        } else {
+            j.begin_array("drives");
+            for (int k = 0; k < 2; ++k) {
+                const DriveSizing& z = (*report.drives)[static_cast<size_t>(k)];
+                j.begin_object()
+                    .value("joint", k + 1)
+                    .value("peak_torque", z.peak_torque)
+                    .value("peak_ratio", z.peak_ratio)
+                    .value("peak_ratio_speed", z.peak_ratio_speed)
+                    .value("peak_ratio_time", z.peak_ratio_time)
+                    .value("peak_speed", z.peak_speed)
+                    .value("rms_torque", z.rms_torque)
+                    .value("rated_torque", z.rated_torque)
+                    .value("rms_ratio", z.rms_ratio)
+                    .value("peak_power", z.peak_power)
+                    .value("mean_power", z.mean_power);
+                if (std::isfinite(z.inertia_ratio)) j.value("inertia_ratio", z.inertia_ratio);
+                else j.null("inertia_ratio");
+                j.value("overheats", z.overheats()).end_object();
+            }
+            j.end_array();
+        }
+    }
+    j.value("feasible", f).begin_array("violations");
+    for (const Violation& v : report.violations) {
+        j.begin_object();
+        violation(j, v);
+        j.end_object();
+    }
+    j.end_array().end_object();
+}
 
 void write_summary(const std::string& path, const Task& task, const RunResult& result, const SimulationSetup* setup) {
     AtomicFile file(path);
@@ -136,80 +205,33 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
         .value("status", result.status())
         .value("exit_code", result.exit_code);
     if (!result.error.empty()) j.value("error", result.error);
+    // What batch --resume compares: the task's content (its tree in canonical form, and its name).
+    if (!task.hash.empty()) j.value("task_hash", task.hash);
+    if (task.sweep) {
+        j.begin_object("sweep")
+            .value("variant", static_cast<long>(task.sweep->variant))
+            .value("variants", static_cast<long>(task.sweep->count))
+            .begin_object("values");
+        for (const auto& [key, text] : task.sweep->values) j.value(key, text);
+        j.end_object().end_object();
+    }
     j.value("units", "SI; angles in rad");
-    write_robot(j, task.robot);
+    write_robot_json(j, task.robot);
     if (result.plan) {
-        // The figures of a plan are true only of a feasible one: an infeasible plan's are null.
-        const PlanReport& p = *result.plan;
-        const PlanMetrics& m = p.metrics;
-        const bool f = p.feasible();
-        auto figure = [&](const char* key, double v) {
-            if (f) j.value(key, v);
-            else j.null(key);
-        };
-        auto figures = [&](const char* key, const Vec2& v) {
-            if (f) j.numbers(key, vec(v));
-            else j.null(key);
-        };
-        j.begin_object("plan");
-        figure("duration", m.duration);
-        j.value("segments", static_cast<long>(task.motion.size()));
-        j.begin_array("blended");
-        for (int index : p.blended) j.value("", static_cast<long>(index));
-        j.end_array();
-        figure("path_length", m.path_length);
-        figures("peak_qd", m.peak_qd);
-        figures("peak_qdd", m.peak_qdd);
-        figures("peak_tau", m.peak_tau);
-        figures("rms_tau", m.rms_tau);
-        figures("peak_power", m.peak_power);
-        figures("energy", m.energy);
-        figure("min_abs_det_j", m.min_abs_det_j);
-        if (p.drives) {
-            // The sizing figures of each drive (README "Drive trains"), null for an infeasible plan.
-            if (!f) {
-                j.null("drives");
-            } else {
-                j.begin_array("drives");
-                for (int k = 0; k < 2; ++k) {
-                    const DriveSizing& z = (*p.drives)[static_cast<size_t>(k)];
-                    j.begin_object()
-                        .value("joint", k + 1)
-                        .value("peak_torque", z.peak_torque)
-                        .value("peak_ratio", z.peak_ratio)
-                        .value("peak_ratio_speed", z.peak_ratio_speed)
-                        .value("peak_ratio_time", z.peak_ratio_time)
-                        .value("peak_speed", z.peak_speed)
-                        .value("rms_torque", z.rms_torque)
-                        .value("rated_torque", z.rated_torque)
-                        .value("rms_ratio", z.rms_ratio)
-                        .value("peak_power", z.peak_power)
-                        .value("mean_power", z.mean_power);
-                    if (std::isfinite(z.inertia_ratio)) j.value("inertia_ratio", z.inertia_ratio);
-                    else j.null("inertia_ratio");
-                    j.value("overheats", z.overheats()).end_object();
-                }
-                j.end_array();
-            }
-        }
-        j.value("feasible", f).begin_array("violations");
-        for (const Violation& v : p.violations) {
-            j.begin_object()
-                .value("kind", to_string(v.kind))
+        write_plan_json(j, task, *result.plan, [&](JsonWriter& w, const Violation& v) {
+            w.value("kind", to_string(v.kind))
                 .value("segment", v.motion)
                 .value("line", task.line_of(motion_key(static_cast<size_t>(v.motion))));
-            if (v.joint >= 0) j.value("joint", v.joint + 1);
-            if (v.kind == ViolationKind::motor_torque) j.value("motor_speed", v.motor_speed);
-            j.value("time", v.time)
+            if (v.joint >= 0) w.value("joint", v.joint + 1);
+            if (v.kind == ViolationKind::motor_torque) w.value("motor_speed", v.motor_speed);
+            w.value("time", v.time)
                 .value("time_end", v.time_end)
                 .value("time_worst", v.worst_time)
                 .value("value", v.value)
                 .value("limit", v.limit)
                 .numbers("point", vec(v.point))
-                .value("message", task.describe(v))
-                .end_object();
-        }
-        j.end_array().end_object();
+                .value("message", task.describe(v));
+        });
     }
     if (result.simulation && setup) {
         const Controller* controller = &setup->controller;
@@ -242,9 +264,20 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
                 .value("position", s.limit_event->position)
                 .value("velocity", s.limit_event->velocity)
                 .end_object();
-        j.value("wall_time", s.wall_time).end_object();
+        j.end_object();
     }
     write_plots(j, result.plots);
+    // The CSV files written, each with its columns and their units.
+    j.begin_object("columns");
+    const bool drives = task.robot.drives.has_value();
+    if (result.plan) write_columns(j, "plan.csv", plan_columns(drives));
+    if (result.simulation) write_columns(j, "sim.csv", sim_columns(result.plan.has_value(), drives));
+    j.end_object();
+    // The one part that differs between two runs of the same task: how long it took.
+    j.begin_object("timing");
+    if (result.simulation) j.value("simulation_wall_time", result.simulation->wall_time);
+    else j.null("simulation_wall_time");
+    j.end_object();
     j.end_object();
     file.commit();
 }
@@ -261,6 +294,8 @@ void write_unreadable_summary(const std::string& path, const std::string& task_f
         .value("exit_code", result.exit_code)
         .value("error", result.error);
     write_plots(j, result.plots);
+    j.begin_object("columns").end_object();
+    j.begin_object("timing").null("simulation_wall_time").end_object();
     j.end_object();
     file.commit();
 }

@@ -17,6 +17,8 @@ struct RunOptions {
     std::string output_dir;  ///< "" : the task's output.dir, else out/<task name>
     bool plots = true;       ///< and the task's output.plots
     bool animate = false;    ///< an animated GIF of the arm as well
+    double animate_speed = 1.0;      ///< arm.gif plays at this many times real time (> 0)
+    bool velocity_ellipses = false;  ///< arm.png draws the tip velocity ellipses at its poses
     bool quiet = false;      ///< no report on the log stream
     bool wait_for_folder = true;       ///< wait while another process writes the folder; else fail at once
     std::ostream* warnings = nullptr;  ///< "scarasim: warning: ..." lines (plots skipped, waiting); none if null
@@ -64,6 +66,12 @@ struct SimulationSetup {
 /// Throws InputError when there is
 /// nothing to simulate for (no duration). `plan` must outlive the result (the controller follows it).
 SimulationSetup simulation_setup(const Task& task, const TaskPlan& plan);
+
+/// About what a row of plan.csv and of sim.csv takes [bytes] (15 and 19 numbers of ~20 characters).
+inline constexpr double kPlanRowBytes = 300.0, kSimRowBytes = 380.0;
+/// Refuses, before anything is written (or kept in memory), an output of more `rows` than
+/// simulate.max_rows: an InputError keyed simulate.max_rows with the expected size. `what`: "the plan".
+void require_rows(const Task& task, const char* what, double rows, double bytes_per_row);
 
 /// The output folder a task writes to.
 std::string output_dir_of(const Task& task, const std::string& override_dir);

@@ -3,6 +3,8 @@
 // (io/output_files); each throws OutputError when the file cannot be written.
 #pragma once
 
+#include <array>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <vector>
@@ -11,6 +13,21 @@
 #include "scarasim/io/output_files.hpp"
 
 namespace scarasim {
+
+/// plan.csv's columns: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,reachable and, with drives,
+/// w_m1,w_m2,tau_m1,tau_m2.
+const std::vector<std::string>& plan_columns(bool drives = false);
+/// The numbers of one plan.csv row in plan_columns(true)'s order (NaN: an empty cell), as PlanCsv writes
+/// them (the first 15 without drives); also what the Python module's plan() returns, so that both give
+/// the same doubles.
+std::array<double, 19> plan_row_values(const PlanRow& row, const RobotModel& model);
+
+/// sim.csv's columns: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,energy, with a planned reference
+/// q1_ref,q2_ref,x_ref,y_ref,e_xy, and with drives w_m1,w_m2,tau_m1,tau_m2.
+const std::vector<std::string>& sim_columns(bool with_reference, bool drives = false);
+/// The numbers of one sim.csv row in sim_columns(with_reference, drives)'s order into `values`; returns
+/// how many (the columns' count).
+size_t sim_row_values(const SimRow& row, bool with_reference, bool drives, std::array<double, 23>& values);
 
 /// plan.csv, row by row as the plan is sampled: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,
 /// reachable. x, y are FK of q on every row; where a path point is out of reach, q is the nearest pose
@@ -41,6 +58,11 @@ private:
     CsvWriter csv_;
 };
 
+/// The "plan" object of summary.json and `check --json`: the figures (null when the plan is infeasible),
+/// the blended junctions, `feasible`, and the violations, each an object whose keys `violation` writes.
+void write_plan_json(JsonWriter& j, const Task& task, const PlanReport& report,
+                     const std::function<void(JsonWriter&, const Violation&)>& violation);
+
 /// summary.json of a run (README "summary.json"); `setup` is null when nothing was simulated.
 void write_summary(const std::string& path, const Task& task, const RunResult& result, const SimulationSetup* setup);
 
@@ -66,6 +88,9 @@ std::string overheating_message(const PlanReport& report);
 
 /// "plan infeasible: <the first violation, placed in the file> (and N more)".
 std::string infeasible_message(const Task& task, const PlanReport& report);
+
+/// The unit of a column of plan.csv or sim.csv ("rad/s", "N m", "1" for a flag); "" for another name.
+std::string csv_column_unit(const std::string& column);
 
 /// `v` with `digits` significant digits, as the report prints figures.
 std::string fmt(double v, int digits = 4);
