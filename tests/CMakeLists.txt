@@ -27,6 +27,7 @@ add_executable(scarasim_tests
   test_batch.cpp
   test_control.cpp
   test_fuzz_corpus.cpp
+  test_drives.cpp
   test_sweep.cpp
   test_json_hash.cpp
   test_analysis.cpp

@@ -126,9 +126,10 @@ py::object plan_verb(const Task& task) {
     py::dict info;
     info["start_q"] = pair(planned->start_q);
     if (!planned->trajectory) {
-        Columns none(plan_columns().size(), 0);
+        const std::vector<std::string>& names = plan_columns(model.has_drives());
+        Columns none(names.size(), 0);
         info["report"] = py::none();
-        return make_table(none.to_dict(plan_columns()), info);
+        return make_table(none.to_dict(names), info);
     }
     const double rate = task.simulate.integration.rate;
     require_rows(task, "the plan", row_count(planned->trajectory->duration(), rate), kPlanRowBytes);
@@ -150,20 +151,21 @@ py::object simulate_verb(const Task& task, bool allow_failure) {
     const double rows = row_count(setup.options.duration, rate);
     require_rows(task, "the simulation", rows, kSimRowBytes);
     const bool with_reference = planned->trajectory.has_value();
-    const size_t count = with_reference ? 19 : 14;
-    Columns columns(count, static_cast<size_t>(rows));
+    const bool drives = model.has_drives();
+    const std::vector<std::string>& names = sim_columns(with_reference, drives);
+    Columns columns(names.size(), static_cast<size_t>(rows));
     SimulationResult result;
     InterruptCheck interrupted;
     {
         py::gil_scoped_release release;
         result = simulate(model, setup.controller, setup.q0, setup.qd0, setup.options, [&](const SimRow& row) {
-            const std::array<double, 19> values = sim_row_values(row);
-            columns.add(values.data(), count);
+            std::array<double, 23> values;
+            columns.add(values.data(), sim_row_values(row, with_reference, drives, values));
             interrupted();
         });
     }
     py::dict info = simulation_info(result, setup);
-    py::object table = make_table(columns.to_dict(sim_columns(with_reference)), info);
+    py::object table = make_table(columns.to_dict(names), info);
     if (!result.ok() && !allow_failure) {
         py::object error = failure(python_types().task_failure, simulation_failure(result), task.file, 0, "");
         error.attr("result") = table;
@@ -269,17 +271,18 @@ py::dict plan_report_dict(const PlanReport& report, const Task* task) {
 
 py::object plan_table(const Trajectory& trajectory, const RobotModel& model, double rate, py::dict info) {
     const TimeGrid grid(trajectory.duration(), rate);
-    Columns columns(plan_columns().size(), static_cast<size_t>(grid.rows()));
+    const std::vector<std::string>& names = plan_columns(model.has_drives());
+    Columns columns(names.size(), static_cast<size_t>(grid.rows()));
     InterruptCheck interrupted;
     {
         py::gil_scoped_release release;
         sample_plan(trajectory, model, rate, [&](const PlanRow& row) {
-            const std::array<double, 15> values = plan_row_values(row, model);
-            columns.add(values.data(), values.size());
+            const std::array<double, 19> values = plan_row_values(row, model);
+            columns.add(values.data(), names.size());
             interrupted();
         });
     }
-    return make_table(columns.to_dict(plan_columns()), info);
+    return make_table(columns.to_dict(names), info);
 }
 
 void bind_task(py::module_& m) {

@@ -399,6 +399,7 @@ void write_check_json(JsonWriter& j, const Task& task, const RunResult& result) 
             w.value("segment", v.motion).value("line", task.line_of(motion_key(static_cast<size_t>(v.motion))));
             if (v.joint >= 0) w.value("joint", v.joint + 1);
             else w.null("joint");
+            if (v.kind == ViolationKind::motor_torque) w.value("motor_speed", v.motor_speed);
             w.value("quantity", to_string(v.kind))
                 .value("value", v.value)
                 .value("limit", v.limit)

@@ -5,13 +5,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -80,6 +83,8 @@ struct Outcome {
     // Figures of a task that ran to the end; none (an empty cell) when it failed, was invalid or has no
     // such figure (no motion: no plan; no reference: no tracking error).
     std::optional<double> duration, peak_tau1, peak_tau2, max_e_xy;
+    // With drives, of a feasible plan: peak/curve, RMS/rated and J_load / (N^2 J_m) of joints 1 and 2.
+    std::optional<std::array<DriveSizing, 2>> drives;
 };
 
 std::string cell(const std::optional<double>& v) { return v ? format_number(*v) : std::string(); }
@@ -135,6 +140,7 @@ Outcome outcome_of_run(const RunResult& r) {
         o.peak_tau2 = r.plan->metrics.peak_tau[1];
     }
     if (r.exit_code == 0 && r.simulation && r.plan) o.max_e_xy = r.simulation->max_e_xy;
+    if (r.plan && r.plan->feasible()) o.drives = r.plan->drives;
     return o;
 }
 
@@ -182,6 +188,19 @@ std::optional<Outcome> earlier_run(const std::filesystem::path& folder, const Ta
         }
         if (sim && sim->kind == JsonValue::Kind::object) o.max_e_xy = number(sim->find("max_e_xy"));
     }
+    const JsonValue* drives = plan && plan->kind == JsonValue::Kind::object ? plan->find("drives") : nullptr;
+    if (drives && drives->kind == JsonValue::Kind::array && drives->items.size() == 2) {
+        std::array<DriveSizing, 2> sizing;
+        const double none = std::numeric_limits<double>::quiet_NaN();
+        for (size_t k = 0; k < 2; ++k) {
+            const JsonValue& d = drives->items[k];
+            if (d.kind != JsonValue::Kind::object) return std::nullopt;
+            sizing[k].peak_ratio = number(d.find("peak_ratio")).value_or(none);
+            sizing[k].rms_ratio = number(d.find("rms_ratio")).value_or(none);
+            sizing[k].inertia_ratio = number(d.find("inertia_ratio")).value_or(none);
+        }
+        o.drives = sizing;
+    }
     return o;
 }
 
@@ -189,6 +208,7 @@ std::optional<Outcome> earlier_run(const std::filesystem::path& folder, const Ta
 struct BatchList {
     std::vector<Entry> entries;
     std::vector<std::string> swept_keys;
+    bool drives = false;  // a task has drives: batch.csv gets their columns after the contract's
 };
 
 BatchList list_tasks(const std::vector<std::string>& files) {
@@ -200,6 +220,7 @@ BatchList list_tasks(const std::vector<std::string>& files) {
                 for (const SweepAxis& a : tf.sweep->axes())
                     if (std::find(list.swept_keys.begin(), list.swept_keys.end(), a.key) == list.swept_keys.end())
                         list.swept_keys.push_back(a.key);
+                list.drives = list.drives || tf.sweep->task(0).robot.drives.has_value();
                 for (size_t k = 0; k < tf.sweep->size(); ++k) {
                     Entry e;
                     e.file = file;
@@ -212,6 +233,7 @@ BatchList list_tasks(const std::vector<std::string>& files) {
                 Entry e;
                 e.file = file;
                 e.name = tf.task->name;
+                list.drives = list.drives || tf.task->robot.drives.has_value();
                 e.task = std::make_shared<const Task>(std::move(*tf.task));
                 list.entries.push_back(std::move(e));
             }
@@ -239,7 +261,9 @@ BatchList list_tasks(const std::vector<std::string>& files) {
 std::string header_of(const BatchList& list) {
     std::string h = "index,name,file,folder,";
     for (const std::string& key : list.swept_keys) h += csv_text(key) + ",";
-    return h + "status,exit_code,duration,peak_tau1,peak_tau2,max_e_xy,error\n";
+    h += "status,exit_code,duration,peak_tau1,peak_tau2,max_e_xy,error";
+    if (list.drives) h += ",motor_peak_ratio1,motor_peak_ratio2,motor_rms_ratio1,motor_rms_ratio2,inertia_ratio1,inertia_ratio2";
+    return h + "\n";
 }
 
 std::string row_of(const BatchList& list, size_t k, const Outcome& o) {
@@ -254,8 +278,18 @@ std::string row_of(const BatchList& list, size_t k, const Outcome& o) {
         r += ',';
     }
     r += std::string(o.status) + ',' + std::to_string(o.exit_code) + ',' + cell(o.duration) + ',' + cell(o.peak_tau1) + ',' +
-         cell(o.peak_tau2) + ',' + cell(o.max_e_xy) + ',' + csv_text(o.error) + '\n';
-    return r;
+         cell(o.peak_tau2) + ',' + cell(o.max_e_xy) + ',' + csv_text(o.error);
+    if (list.drives) {
+        // Empty cells for a task without drives or a plan that is not feasible.
+        auto figure = [&](double DriveSizing::*field, size_t j) {
+            if (!o.drives) return std::string();
+            const double v = (*o.drives)[j].*field;
+            return std::isfinite(v) ? format_number(v) : std::string();
+        };
+        for (auto field : {&DriveSizing::peak_ratio, &DriveSizing::rms_ratio, &DriveSizing::inertia_ratio})
+            r += ',' + figure(field, 0) + ',' + figure(field, 1);
+    }
+    return r + '\n';
 }
 
 // batch.tasks.csv: every task of a sharded batch and the shard that runs it. Each shard writes it when

@@ -57,6 +57,9 @@ RunResult check_task(const Task& task, std::ostream& log) {
         if (!planned.report.feasible()) {
             result.exit_code = 1;
             result.error = infeasible_message(task, planned.report);
+        } else if (planned.report.overheating_joint() >= 0) {
+            result.exit_code = 1;
+            result.error = overheating_message(planned.report);
         }
     } else {
         log << "plan: no motion; start pose (" << fmt(rad_to_deg(planned.start_q[0])) << ", "
@@ -142,7 +145,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
             fail(1, infeasible_message(task, *result.plan));
         } else {
             setup.emplace(simulation_setup(task, planned));
-            SimCsv csv(folder.file("sim.csv"), planned.trajectory.has_value(), static_cast<size_t>(sim_rows));
+            SimCsv csv(folder.file("sim.csv"), planned.trajectory.has_value(), static_cast<size_t>(sim_rows), model.has_drives());
             result.simulation = simulate(model, setup->controller, setup->q0, setup->qd0, setup->options, [&](const SimRow& row) {
                 csv.row(row);
                 if (recorder) recorder->sim_row(row);
@@ -150,6 +153,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
             csv.commit();
             const SimulationResult& sim = *result.simulation;
             if (!sim.ok()) fail(1, simulation_failure(sim));
+            else if (result.plan && result.plan->overheating_joint() >= 0) fail(1, overheating_message(*result.plan));
             if (!options.quiet) print_simulation_report(log, setup->controller, sim);
         }
     } catch (...) {

@@ -1,5 +1,8 @@
 #include "scarasim/app/run_outputs.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <iterator>
 #include <limits>
 #include <ostream>
 #include <sstream>
@@ -42,7 +45,7 @@ std::string csv_column_unit(const std::string& column) {
         {"qdd1", "rad/s^2"}, {"qdd2", "rad/s^2"}, {"tau1", "N m"}, {"tau2", "N m"},     {"x", "m"},
         {"y", "m"},       {"xd", "m/s"},     {"yd", "m/s"},       {"det_j", "m^2"},    {"reachable", "1"},
         {"energy", "J"},  {"q1_ref", "rad"}, {"q2_ref", "rad"},   {"x_ref", "m"},      {"y_ref", "m"},
-        {"e_xy", "m"}};
+        {"e_xy", "m"},    {"w_m1", "rad/s"}, {"w_m2", "rad/s"},   {"tau_m1", "N m"},   {"tau_m2", "N m"}};
     for (const auto& [name, unit] : units)
         if (column == name) return unit;
     return "";
@@ -55,33 +58,45 @@ std::string fmt(double v, int digits) {
     return out.str();
 }
 
-const std::vector<std::string>& plan_columns() {
-    static const std::vector<std::string> columns = {"t",  "q1",   "q2", "qd1", "qd2", "qdd1", "qdd2",     "tau1",
-                                                     "tau2", "x", "y",  "xd",  "yd",  "det_j", "reachable"};
+namespace {
+// The columns a drive adds at the end of plan.csv and sim.csv.
+const std::vector<std::string> kDriveColumns = {"w_m1", "w_m2", "tau_m1", "tau_m2"};
+
+std::vector<std::string> with_drive_columns(std::vector<std::string> columns) {
+    columns.insert(columns.end(), kDriveColumns.begin(), kDriveColumns.end());
     return columns;
 }
+}  // namespace
 
-std::array<double, 15> plan_row_values(const PlanRow& r, const RobotModel& model) {
+const std::vector<std::string>& plan_columns(bool drives) {
+    static const std::vector<std::string> plain = {"t",  "q1",   "q2", "qd1", "qd2", "qdd1", "qdd2",     "tau1",
+                                                   "tau2", "x", "y",  "xd",  "yd",  "det_j", "reachable"};
+    static const std::vector<std::string> driven = with_drive_columns(plain);
+    return drives ? driven : plain;
+}
+
+std::array<double, 19> plan_row_values(const PlanRow& r, const RobotModel& model) {
     constexpr double empty = std::numeric_limits<double>::quiet_NaN();
     const TrajectorySample& s = r.sample;
     if (s.solvable)
-        return {s.t, s.q[0], s.q[1], s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0], r.tau[1], s.x[0], s.x[1], s.xd[0],
-                s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0};
+        return {s.t,    s.q[0], s.q[1],   s.qd[0], s.qd[1], s.qdd[0], s.qdd[1], r.tau[0],  r.tau[1],  s.x[0],
+                s.x[1], s.xd[0], s.xd[1], r.det_j, s.reachable ? 1.0 : 0.0, r.w_m[0], r.w_m[1], r.tau_m[0], r.tau_m[1]};
     const Vec2 x = tip_position(model, s.q);
-    return {s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0], x[1], empty, empty, r.det_j, 0.0};
+    return {s.t, s.q[0], s.q[1], empty, empty, empty, empty, empty, empty, x[0],
+            x[1], empty, empty,  r.det_j, 0.0, empty, empty, empty, empty};
 }
 
 PlanCsv::PlanCsv(const std::string& path, const RobotModel& model, size_t expected_rows)
-    : model_(model), csv_(path, plan_columns(), expected_rows) {}
+    : model_(model), csv_(path, plan_columns(model.has_drives()), expected_rows) {}
 
 void PlanCsv::row(const PlanRow& r) {
-    const std::array<double, 15> values = plan_row_values(r, model_);
-    csv_.row(values.data(), values.size());
+    const std::array<double, 19> values = plan_row_values(r, model_);
+    csv_.row(values.data(), model_.has_drives() ? 19 : 15);
 }
 
 void PlanCsv::commit() { csv_.commit(); }
 
-const std::vector<std::string>& sim_columns(bool with_reference) {
+const std::vector<std::string>& sim_columns(bool with_reference, bool drives) {
     static const std::vector<std::string> plain = {"t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2", "tau1", "tau2",
                                                    "x", "y",  "xd", "yd",  "energy"};
     static const std::vector<std::string> referenced = [] {
@@ -89,20 +104,30 @@ const std::vector<std::string>& sim_columns(bool with_reference) {
         columns.insert(columns.end(), {"q1_ref", "q2_ref", "x_ref", "y_ref", "e_xy"});
         return columns;
     }();
-    return with_reference ? referenced : plain;
+    static const std::vector<std::string> plain_driven = with_drive_columns(plain);
+    static const std::vector<std::string> referenced_driven = with_drive_columns(referenced);
+    return with_reference ? (drives ? referenced_driven : referenced) : (drives ? plain_driven : plain);
 }
 
-std::array<double, 19> sim_row_values(const SimRow& r) {
-    return {r.t,      r.q[0],   r.q[1], r.qd[0],     r.qd[1],     r.qdd[0],    r.qdd[1],    r.tau[0], r.tau[1], r.x[0],
-            r.x[1],   r.xd[0],  r.xd[1], r.energy, r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy};
+size_t sim_row_values(const SimRow& r, bool with_reference, bool drives, std::array<double, 23>& values) {
+    size_t n = 0;
+    for (double v : {r.t, r.q[0], r.q[1], r.qd[0], r.qd[1], r.qdd[0], r.qdd[1], r.tau[0], r.tau[1], r.x[0], r.x[1], r.xd[0],
+                     r.xd[1], r.energy})
+        values[n++] = v;
+    if (with_reference)
+        for (double v : {r.q_ref[0], r.q_ref[1], r.x_ref[0], r.x_ref[1], r.e_xy}) values[n++] = v;
+    if (drives)
+        for (double v : {r.w_m[0], r.w_m[1], r.tau_m[0], r.tau_m[1]}) values[n++] = v;
+    return n;
 }
 
-SimCsv::SimCsv(const std::string& path, bool with_reference, size_t expected_rows)
-    : with_reference_(with_reference), csv_(path, sim_columns(with_reference), expected_rows) {}
+SimCsv::SimCsv(const std::string& path, bool with_reference, size_t expected_rows, bool drives)
+    : with_reference_(with_reference), drives_(drives), csv_(path, sim_columns(with_reference, drives), expected_rows) {}
 
 void SimCsv::row(const SimRow& r) {
-    const std::array<double, 19> values = sim_row_values(r);
-    csv_.row(values.data(), with_reference_ ? 19 : 14);
+    std::array<double, 23> values;
+    const size_t n = sim_row_values(r, with_reference_, drives_, values);
+    csv_.row(values.data(), n);
 }
 
 void SimCsv::commit() { csv_.commit(); }
@@ -134,6 +159,33 @@ void write_plan_json(JsonWriter& j, const Task& task, const PlanReport& report,
     figures("peak_power", m.peak_power);
     figures("energy", m.energy);
     figure("min_abs_det_j", m.min_abs_det_j);
+    if (report.drives) {
+        // The sizing figures of each drive (README "Drive trains"), null for an infeasible plan.
+        if (!f) {
+            j.null("drives");
+        } else {
+            j.begin_array("drives");
+            for (int k = 0; k < 2; ++k) {
+                const DriveSizing& z = (*report.drives)[static_cast<size_t>(k)];
+                j.begin_object()
+                    .value("joint", k + 1)
+                    .value("peak_torque", z.peak_torque)
+                    .value("peak_ratio", z.peak_ratio)
+                    .value("peak_ratio_speed", z.peak_ratio_speed)
+                    .value("peak_ratio_time", z.peak_ratio_time)
+                    .value("peak_speed", z.peak_speed)
+                    .value("rms_torque", z.rms_torque)
+                    .value("rated_torque", z.rated_torque)
+                    .value("rms_ratio", z.rms_ratio)
+                    .value("peak_power", z.peak_power)
+                    .value("mean_power", z.mean_power);
+                if (std::isfinite(z.inertia_ratio)) j.value("inertia_ratio", z.inertia_ratio);
+                else j.null("inertia_ratio");
+                j.value("overheats", z.overheats()).end_object();
+            }
+            j.end_array();
+        }
+    }
     j.value("feasible", f).begin_array("violations");
     for (const Violation& v : report.violations) {
         j.begin_object();
@@ -171,6 +223,7 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
                 .value("segment", v.motion)
                 .value("line", task.line_of(motion_key(static_cast<size_t>(v.motion))));
             if (v.joint >= 0) w.value("joint", v.joint + 1);
+            if (v.kind == ViolationKind::motor_torque) w.value("motor_speed", v.motor_speed);
             w.value("time", v.time)
                 .value("time_end", v.time_end)
                 .value("time_worst", v.worst_time)
@@ -216,8 +269,9 @@ void write_summary(const std::string& path, const Task& task, const RunResult& r
     write_plots(j, result.plots);
     // The CSV files written, each with its columns and their units.
     j.begin_object("columns");
-    if (result.plan) write_columns(j, "plan.csv", plan_columns());
-    if (result.simulation) write_columns(j, "sim.csv", sim_columns(result.plan.has_value()));
+    const bool drives = task.robot.drives.has_value();
+    if (result.plan) write_columns(j, "plan.csv", plan_columns(drives));
+    if (result.simulation) write_columns(j, "sim.csv", sim_columns(result.plan.has_value(), drives));
     j.end_object();
     // The one part that differs between two runs of the same task: how long it took.
     j.begin_object("timing");
@@ -268,6 +322,8 @@ void print_plan_report(std::ostream& log, const Task& task, const PlanReport& re
         << " N m, peak speed " << fmt(rad_to_deg(p.peak_qd[0])) << " / " << fmt(rad_to_deg(p.peak_qd[1]))
         << " deg/s, peak power " << fmt(p.peak_power[0]) << " / " << fmt(p.peak_power[1]) << " W, energy "
         << fmt(p.energy[0]) << " / " << fmt(p.energy[1]) << " J per cycle\n";
+    if (report.drives)
+        for (int k = 0; k < 2; ++k) log << "drive " << k + 1 << ": " << describe_sizing((*report.drives)[static_cast<size_t>(k)]) << "\n";
     log << "plan: feasible\n";
 }
 
@@ -286,6 +342,25 @@ void print_simulation_report(std::ostream& log, const Controller& controller, co
     if (controller.has_reference()) log << ", max tip error " << fmt(sim.max_e_xy) << " m";
     if (sim.energy_drift) log << ", energy drift " << fmt(*sim.energy_drift);
     log << "\n";
+}
+
+std::string describe_sizing(const DriveSizing& z) {
+    constexpr double rpm = 60.0 / (2.0 * kPi);
+    return "peak |tau_m| " + fmt(z.peak_torque) + " N m, peak/curve " + fmt(z.peak_ratio) + " at " +
+           fmt(z.peak_ratio_speed * rpm) + " rpm (t = " + fmt(z.peak_ratio_time) + " s), peak speed " +
+           fmt(z.peak_speed * rpm) + " rpm, RMS tau_m " + fmt(z.rms_torque) + " N m = " + fmt(z.rms_ratio) +
+           " of rated " + fmt(z.rated_torque) + " N m" + (z.overheats() ? " (OVERHEATS)" : "") + ", motor power peak " +
+           fmt(z.peak_power) + " W, mean " + fmt(z.mean_power) + " W, inertia ratio J_load/(N^2 J_m) " +
+           (std::isfinite(z.inertia_ratio) ? fmt(z.inertia_ratio) : std::string("inf"));
+}
+
+std::string overheating_message(const PlanReport& report) {
+    const int j = report.overheating_joint();
+    if (j < 0) return "";
+    const DriveSizing& z = (*report.drives)[static_cast<size_t>(j)];
+    return "joint " + std::to_string(j + 1) + " motor overheats: RMS motor torque " + fmt(z.rms_torque) +
+           " N m over the repeated cycle against its rated (continuous) " + fmt(z.rated_torque) + " N m (" +
+           fmt(100.0 * z.rms_ratio, 4) + " %)";
 }
 
 std::string infeasible_message(const Task& task, const PlanReport& report) {

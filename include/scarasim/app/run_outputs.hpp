@@ -14,17 +14,20 @@
 
 namespace scarasim {
 
-/// plan.csv's columns: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,reachable.
-const std::vector<std::string>& plan_columns();
-/// The numbers of one plan.csv row in plan_columns()'s order (NaN: an empty cell), as PlanCsv writes them;
-/// also what the Python module's plan() returns, so that both give the same doubles.
-std::array<double, 15> plan_row_values(const PlanRow& row, const RobotModel& model);
+/// plan.csv's columns: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,reachable and, with drives,
+/// w_m1,w_m2,tau_m1,tau_m2.
+const std::vector<std::string>& plan_columns(bool drives = false);
+/// The numbers of one plan.csv row in plan_columns(true)'s order (NaN: an empty cell), as PlanCsv writes
+/// them (the first 15 without drives); also what the Python module's plan() returns, so that both give
+/// the same doubles.
+std::array<double, 19> plan_row_values(const PlanRow& row, const RobotModel& model);
 
-/// sim.csv's columns: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,energy and, with a planned reference,
-/// q1_ref,q2_ref,x_ref,y_ref,e_xy.
-const std::vector<std::string>& sim_columns(bool with_reference);
-/// The numbers of one sim.csv row in sim_columns(true)'s order; without a reference the first 14 are the row.
-std::array<double, 19> sim_row_values(const SimRow& row);
+/// sim.csv's columns: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,energy, with a planned reference
+/// q1_ref,q2_ref,x_ref,y_ref,e_xy, and with drives w_m1,w_m2,tau_m1,tau_m2.
+const std::vector<std::string>& sim_columns(bool with_reference, bool drives = false);
+/// The numbers of one sim.csv row in sim_columns(with_reference, drives)'s order into `values`; returns
+/// how many (the columns' count).
+size_t sim_row_values(const SimRow& row, bool with_reference, bool drives, std::array<double, 23>& values);
 
 /// plan.csv, row by row as the plan is sampled: t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,x,y,xd,yd,det_j,
 /// reachable. x, y are FK of q on every row; where a path point is out of reach, q is the nearest pose
@@ -45,12 +48,13 @@ private:
 /// energy and, with a planned reference, q1_ref,q2_ref,x_ref,y_ref,e_xy.
 class SimCsv {
 public:
-    SimCsv(const std::string& path, bool with_reference, size_t expected_rows = 0);
+    /// `drives`: w_m1,w_m2,tau_m1,tau_m2 at the end.
+    SimCsv(const std::string& path, bool with_reference, size_t expected_rows = 0, bool drives = false);
     void row(const SimRow& row);
     void commit();
 
 private:
-    bool with_reference_;
+    bool with_reference_, drives_;
     CsvWriter csv_;
 };
 
@@ -75,6 +79,12 @@ std::string simulation_failure(const SimulationResult& sim);
 
 /// The simulation's line of the report: controller, rows, steps, tip error, energy drift.
 void print_simulation_report(std::ostream& log, const Controller& controller, const SimulationResult& sim);
+
+/// One drive's sizing figures as check prints them ("peak |tau_m| 1.2 N m, peak/curve 0.93 at 3100 rpm ...").
+std::string describe_sizing(const DriveSizing& sizing);
+/// "joint 1 motor overheats: RMS motor torque ... against its rated ..." for the first drive whose RMS
+/// torque over the repeated cycle is above its rated torque; "" when none is.
+std::string overheating_message(const PlanReport& report);
 
 /// "plan infeasible: <the first violation, placed in the file> (and N more)".
 std::string infeasible_message(const Task& task, const PlanReport& report);

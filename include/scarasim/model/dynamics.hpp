@@ -32,6 +32,30 @@ Vec2 inverse_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, co
 /// qdd = M(q)^-1 (tau - b(q, qd) - g(q) - tau_f(qd)) [rad/s^2].
 Vec2 forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& tau);
 
+/// With drives (RobotModel::has_drives): the motor speeds w_m = N qd [rad/s].
+Vec2 motor_speeds(const RobotModel& model, const Vec2& qd);
+
+/// With drives: the motor torques the motion needs [N m], motor_torque (drive.hpp) of the load torque
+/// tau = inverse_dynamics(q, qd, qdd), joint by joint.
+Vec2 motor_torques(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& qdd);
+
+/// The arm driven by motor torques: joint accelerations and the load torques the gears deliver.
+struct DrivenMotion {
+    Vec2 qdd = Vec2::Zero();  ///< [rad/s^2]
+    Vec2 tau = Vec2::Zero();  ///< load torque delivered to each link [N m]
+};
+
+/// With drives: forward dynamics under motor torques tau_m [N m]. Solves
+///   M(q) qdd + b(q, qd) + g(q) + tau_f(qd) = tau,
+///   tau_j = load_torque(drive_j, tau_m_j - J_m N qdd_j - motor_friction_j(qd_j), qd_j),
+/// i.e. per sign of each gear input torque tau_g, k_j = gear_ratio_of_torque (N eta when the motor drives
+/// the load, N / eta when the load drives back, away from rest):
+/// (M + diag(k N J_m)) qdd = diag(k) (tau_m - friction_m) - b - g - tau_f, taking the sign pair that
+/// agrees with the tau_g it gives (unique: the map is piecewise linear with P-matrix pieces).
+/// With eta = 1 this is the arm with N^2 J_m on M's diagonal, N^2 b_m added to the viscous and N c_m
+/// to the Coulomb friction of the joint (joint-side equivalents of the motor-side losses).
+DrivenMotion driven_forward_dynamics(const RobotModel& model, const Vec2& q, const Vec2& qd, const Vec2& motor_torque);
+
 /// T = 1/2 qd^T M(q) qd [J].
 double kinetic_energy(const RobotModel& model, const Vec2& q, const Vec2& qd);
 
