@@ -66,6 +66,14 @@ double peak_torque(const DriveParameters& d, double motor_speed) {
     return t.back().torque;
 }
 
+double peak_torque_slope(const DriveParameters& d, double motor_speed) {
+    const double w = std::abs(motor_speed);
+    const std::vector<TorqueSpeedPoint>& t = d.torque_speed;
+    for (size_t i = 1; i < t.size(); ++i)
+        if (w >= t[i - 1].speed && w < t[i].speed) return (t[i].torque - t[i - 1].torque) / (t[i].speed - t[i - 1].speed);
+    return 0.0;
+}
+
 double motor_friction(const DriveParameters& d, double qd, double smoothing) {
     const double w = motor_speed(d, qd);
     double f = d.viscous * w;

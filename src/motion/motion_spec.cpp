@@ -55,9 +55,9 @@ void check_timing(const RobotModel& model, const MotionSpec& m, const std::strin
             if (m.duration || m.speed || m.accel || m.jerk)
                 throw InputError(key + ".profile", "a time_optimal profile is set by the robot's torque, velocity and "
                                                    "acceleration limits; leave out duration, speed, accel and jerk");
-            if (!robot.max_torque && !robot.max_velocity && !robot.max_acceleration)
-                throw InputError(key + ".profile", "a time_optimal profile needs robot.max_torque, max_velocity or "
-                                                   "max_acceleration");
+            if (!robot.max_torque && !robot.max_velocity && !robot.max_acceleration && !robot.drives)
+                throw InputError(key + ".profile", "a time_optimal profile needs robot.max_torque, max_velocity, "
+                                                   "max_acceleration or drives");
             return;
         case ProfileKind::automatic: break;
     }

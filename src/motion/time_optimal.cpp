@@ -27,12 +27,26 @@ double sq(double v) { return v * v; }
 // ---------------------------------------------------------------------------------------------------
 // The robot's limits and friction, and what the path gives at one grid point.
 
+// A joint's drive as its limit uses it (model/drive.hpp): the motor torque
+//   tau_m = J_m N qdd + b_m N qd + c_m tanh(qd / s) + e tau,   e = 1 / k: 1 / (N eta) where the motor drives the
+//   load, eta / N where the load drives back (away from rest; 1 / N at rest, the switch smoothed between),
+// held to |tau_m| <= T(N |qd|), the peak torque-speed curve. The motor speed limit is a joint velocity limit.
+struct DriveLimit {
+    const DriveParameters* d = nullptr;     // none
+    double jn = 0.0, bn = 0.0, cm = 0.0;     // J_m N [kg m^2], b_m N [N m s/rad], c_m [N m]
+    double e_motoring = 0.0, e_back = 0.0, e_rest = 0.0;  // 1 / (N eta), eta / N, 1 / N [1]
+    double stall = 0.0;                      // T(0) [N m]: the scale of its rows' rounding tolerance
+};
+
 struct Limits {
     bool torque = false, velocity = false, acceleration = false;
-    Vec2 tmax = Vec2::Zero(), vmax = Vec2::Zero(), amax = Vec2::Zero();
-    Vec2 fv = Vec2::Zero(), fc = Vec2::Zero();  // friction, counted only where torque is limited
-    double inv_eps = 0.0;
-    bool coulomb() const { return fc[0] != 0.0 || fc[1] != 0.0; }
+    Vec2 tmax = Vec2::Zero(), vmax = Vec2::Zero(), amax = Vec2::Zero();  // vmax: joint and motor speed limits
+    Vec2 fv = Vec2::Zero(), fc = Vec2::Zero();  // joint friction, counted where torque or a drive is limited
+    double inv_eps = 0.0, smoothing = 0.0;      // 1 / s, s the Coulomb smoothing [rad/s]
+    DriveLimit drive[2];
+    bool drives() const { return drive[0].d != nullptr; }
+    bool coulomb(int j) const { return fc[j] != 0.0 || drive[j].cm != 0.0; }
+    bool coulomb() const { return coulomb(0) || coulomb(1); }
     bool friction(int j) const { return fv[j] != 0.0 || fc[j] != 0.0; }
 };
 
@@ -42,11 +56,28 @@ Limits limits_of(const RobotModel& model) {
     if (p.max_torque) l.torque = true, l.tmax = *p.max_torque;
     if (p.max_velocity) l.velocity = true, l.vmax = *p.max_velocity;
     if (p.max_acceleration) l.acceleration = true, l.amax = *p.max_acceleration;
-    if (l.torque && !model.frictionless()) {
+    if (model.has_drives())
+        for (int j = 0; j < 2; ++j) {
+            const DriveParameters& d = model.drive(j);
+            DriveLimit& dl = l.drive[j];
+            dl.d = &d;
+            dl.jn = d.rotor_inertia * d.gear_ratio;
+            dl.bn = d.viscous * d.gear_ratio;
+            dl.cm = d.coulomb;
+            dl.e_motoring = 1.0 / (d.gear_ratio * d.efficiency);
+            dl.e_back = d.efficiency / d.gear_ratio;
+            dl.e_rest = 1.0 / d.gear_ratio;
+            dl.stall = peak_torque(d, 0.0);
+            const double motor_cap = d.max_speed / d.gear_ratio;
+            l.vmax[j] = l.velocity ? std::min(l.vmax[j], motor_cap) : motor_cap;
+        }
+    if (l.drives()) l.velocity = true;
+    if ((l.torque || l.drives()) && !model.frictionless()) {
         l.fv = model.friction().viscous;
         l.fc = model.friction().coulomb;
-        l.inv_eps = 1.0 / model.friction().coulomb_smoothing;
     }
+    l.smoothing = model.friction().coulomb_smoothing;
+    l.inv_eps = 1.0 / l.smoothing;
     return l;
 }
 
@@ -68,30 +99,56 @@ PointData point_data(const RobotModel& model, const JointPathPoint& p) {
 }
 
 // How much each limit is tightened on one interval (1: not at all), by index: torque of joint j on the
-// upper (side 0) or lower side 2 j + side, acceleration 4 + 2 j + side, velocity 8 + j.
+// upper (side 0) or lower side 2 j + side, acceleration 4 + 2 j + side, velocity 8 + j, motor torque
+// 10 + 2 j + side.
 struct Factors {
-    static constexpr int kCount = 10;
+    static constexpr int kCount = 14;
     static int torque(int j, int side) { return 2 * j + side; }
     static int accel(int j, int side) { return 4 + 2 * j + side; }
     static int velocity(int j) { return 8 + j; }
-    double f[kCount] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+    static int motor(int j, int side) { return 10 + 2 * j + side; }
+    double f[kCount] = {1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
     double smallest() const { return *std::min_element(f, f + kCount); }
 };
 
 // ---------------------------------------------------------------------------------------------------
 // One interval's limits as rows in (x, y) = (sd^2 at its start, sd^2 at its end), u = (y - x) / (2 delta):
 //   G = k (y - x) + p x + q y + r + fx(x) + fy(y) <= 0,
-// fx, fy a joint's friction at the start or end, cv qd + cc tanh(qd / eps) with qd = q'_j sqrt(z).
+// fx, fy the terms of a joint's speed qd = q'_j sqrt(z) at the start or end (SpeedTerm).
 
-struct FrictionRef {
+// cv qd + cc tanh(qd / eps) - scale T(N |qd|): friction (joint and motor), and for a motor torque limit its
+// torque-speed curve T (scale: how much the limit is tightened, 1 not at all).
+struct SpeedTerm {
     int joint = -1;  // -1: none
     double cv = 0.0, cc = 0.0;
+    const DriveParameters* curve = nullptr;
+    double scale = 0.0;
 };
+
+double speed_term(const SpeedTerm& f, double qd, double th) {
+    double v = f.cv * qd + f.cc * th;
+    if (f.curve) v -= f.scale * peak_torque(*f.curve, f.curve->gear_ratio * qd);
+    return v;
+}
+
+// d/dz of the term at z for q'_j = dj (for z near 0, the chord to z_chord).
+double speed_slope(const SpeedTerm& f, double dj, double z, double z_chord, double inv_eps) {
+    if (f.joint < 0 || dj == 0.0) return 0.0;
+    auto term = [&](double zz) {
+        const double qd = dj * std::sqrt(zz);
+        return speed_term(f, qd, std::tanh(qd * inv_eps));
+    };
+    if (!(z > 1e-9 * z_chord)) return (term(z_chord) - term(0.0)) / z_chord;
+    const double w = std::sqrt(z), th = std::tanh(dj * w * inv_eps);
+    double dqd = f.cv + f.cc * inv_eps * (1.0 - th * th);  // d/dqd
+    if (f.curve) dqd -= f.scale * peak_torque_slope(*f.curve, f.curve->gear_ratio * dj * w) * f.curve->gear_ratio * (dj > 0.0 ? 1.0 : -1.0);
+    return dj * dqd / (2.0 * w);
+}
 
 struct Row {
     double k = 0.0, p = 0.0, q = 0.0, r = 0.0;
     double tol = 0.0;  // the excess accepted (rounding)
-    FrictionRef fx, fy;
+    SpeedTerm fx, fy;
 };
 
 // qd_j and tanh(qd_j / eps) at one end of an interval for one z.
@@ -99,11 +156,12 @@ struct EndValues {
     double qd[2] = {0.0, 0.0}, th[2] = {0.0, 0.0};
 };
 
-double friction(const FrictionRef& f, const EndValues& e) {
-    return f.joint < 0 ? 0.0 : f.cv * e.qd[f.joint] + f.cc * e.th[f.joint];
+double friction(const SpeedTerm& f, const EndValues& e) {
+    return f.joint < 0 ? 0.0 : speed_term(f, e.qd[f.joint], e.th[f.joint]);
 }
 
-constexpr int kMaxRows = 24;  // 2 joints x 2 sides x (2 ends x (own + cross) torque + 2 ends acceleration)
+// 2 joints x 2 sides x (2 ends x (own + cross) x (joint torque + 2 motor torque) + 2 ends acceleration)
+constexpr int kMaxRows = 56;
 
 struct IntervalRows {
     std::array<Row, kMaxRows> row;
@@ -124,67 +182,124 @@ struct IntervalRows {
         }
         return e;
     }
-    // d/dz of a friction term at z (for z near 0, the chord to z_chord).
-    double slope(const FrictionRef& f, const double d[2], double z, double z_chord) const {
-        if (f.joint < 0 || d[f.joint] == 0.0) return 0.0;
-        const double dj = d[f.joint];
-        auto term = [&](double zz) {
-            const double qd = dj * std::sqrt(zz);
-            return f.cv * qd + f.cc * std::tanh(qd * inv_eps);
-        };
-        if (!(z > 1e-9 * z_chord)) return (term(z_chord) - term(0.0)) / z_chord;
-        const double w = std::sqrt(z), th = std::tanh(dj * w * inv_eps);
-        return dj * (f.cv + f.cc * inv_eps * (1.0 - th * th)) / (2.0 * w);
+    // d/dz of a speed term at z (for z near 0, the chord to z_chord).
+    double slope(const SpeedTerm& f, const double d[2], double z, double z_chord) const {
+        return f.joint < 0 ? 0.0 : speed_slope(f, d[f.joint], z, z_chord, inv_eps);
     }
 };
+
+// The torque-like limits of joint j at one point of the path, on one side sigma (+1: the upper limit, -1:
+// the lower), each as  alpha u + beta z + gamma + speed(qd) <= 0  (z = sd^2, u = sdd, qd = q'_j sqrt(z)):
+//   the joint torque   sigma tau - t <= 0,  tau = a u + b z + c + F_v qd + F_c tanh(qd / eps);
+//   the motor torque   sigma tau_m - T(N |qd|) <= 0,  tau_m = J_m N (q' u + q'' z) + b_m N qd + c_m tanh(qd / eps) + e tau.
+// The gear's e switches with the sign of tau qd. On the side of the motion (sigma q' > 0: the motor driving
+// the way the joint moves) |tau_m| <= T is the pair of rows with e = 1 / (N eta) and e = eta / N: exact away
+// from rest and stricter than the smoothed switch near it (tau_m is linear in e; both ends hold). On the
+// other side (braking) it is the one row of the back-driven e = eta / N where the joint is known to move
+// (`at_speed`: |qd| beyond 16 s, where tanh(qd / s) is 1 to 1e-13), else of e = 1 / N; either is exact when
+// the load drives back there and stricter when it does not. Where q'_j = 0 the joint rests: e = 1 / N.
+struct TorqueForm {
+    double alpha = 0.0, beta = 0.0, gamma = 0.0;
+    SpeedTerm speed;
+    double tol = 0.0;  // the rounding accepted [N m]
+    int factor = 0;    // the Factors index that tightens it
+};
+constexpr int kMaxForms = 3;  // one joint torque + two motor torque rows
+
+int torque_forms(const Limits& lim, const PointData& p, int j, int side, bool at_speed, const Factors& f, TorqueForm* out) {
+    const double sigma = side == 0 ? 1.0 : -1.0;
+    int n = 0;
+    if (lim.torque) {
+        TorqueForm& t = out[n++];
+        t.alpha = sigma * p.a[j];
+        t.beta = sigma * p.b[j];
+        t.gamma = sigma * p.c[j] - lim.tmax[j] * f.f[Factors::torque(j, side)];
+        t.speed = {lim.friction(j) ? j : -1, sigma * lim.fv[j], sigma * lim.fc[j], nullptr, 0.0};
+        t.tol = kRowTolerance * lim.tmax[j];
+        t.factor = Factors::torque(j, side);
+    }
+    const DriveLimit& dl = lim.drive[j];
+    if (dl.d) {
+        double e[2];
+        int ne = 0;
+        if (p.dq[j] == 0.0) e[ne++] = dl.e_rest;
+        else if (sigma * p.dq[j] > 0.0) e[ne++] = dl.e_motoring, e[ne++] = dl.e_back;
+        else e[ne++] = at_speed ? dl.e_back : dl.e_rest;
+        for (int k = 0; k < ne; ++k) {
+            TorqueForm& t = out[n++];
+            t.alpha = sigma * (dl.jn * p.dq[j] + e[k] * p.a[j]);
+            t.beta = sigma * (dl.jn * p.ddq[j] + e[k] * p.b[j]);
+            t.gamma = sigma * e[k] * p.c[j];
+            t.speed = {j, sigma * (dl.bn + e[k] * lim.fv[j]), sigma * (dl.cm + e[k] * lim.fc[j]), dl.d,
+                       f.f[Factors::motor(j, side)]};
+            t.tol = kRowTolerance * dl.stall;
+            t.factor = Factors::motor(j, side);
+        }
+    }
+    return n;
+}
 
 // The Coulomb term at the other end's speed is needed where it changes quickly within the interval
 // (`quick`: a joint reversing, or leaving or coming to rest, faster than the check between grid points
 // resolves): the torque between the grid points is then bounded by the worse of the two ends' Coulomb
 // friction. Next to a rest point, only on the side that friction pushes towards (on the other side the
 // change happens at the rest point itself).
-bool needs_cross(const Limits& lim, int j, double sigma, double d0, double d1, bool rest_start, bool rest_end, bool quick) {
-    if (!quick || !lim.torque || lim.fc[j] == 0.0) return false;
+bool needs_cross(bool coulomb, double sigma, double d0, double d1, bool rest_start, bool rest_end, bool quick) {
+    if (!quick || !coulomb) return false;
     if (rest_start && sigma * d1 < 0.0) return false;
     if (rest_end && sigma * d0 < 0.0) return false;
     return true;
 }
 
+// at_speed0, at_speed1: the joints (bits) known to move at the interval's start and end (torque_forms).
 void build_rows(const Limits& lim, const PointData& s, const PointData& e, double delta, const Factors& f,
-                bool rest_start, bool rest_end, unsigned quick, IntervalRows& ir) {
+                bool rest_start, bool rest_end, unsigned quick, unsigned at_speed0, unsigned at_speed1, IntervalRows& ir) {
     ir.n = 0;
     ir.delta = delta;
     ir.inv_eps = lim.inv_eps;
     ir.coulomb = lim.coulomb();
-    ir.friction = lim.torque && (lim.friction(0) || lim.friction(1));
+    ir.friction = false;
     for (int j = 0; j < 2; ++j) ir.d0[j] = s.dq[j], ir.d1[j] = e.dq[j];
     const double h = 1.0 / (2.0 * delta);
-    if (lim.torque)
-        for (int j = 0; j < 2; ++j)
-            for (int side = 0; side < 2; ++side) {
-                const double sigma = side == 0 ? 1.0 : -1.0;
-                const double t = lim.tmax[j] * f.f[Factors::torque(j, side)], tol = kRowTolerance * lim.tmax[j];
-                const FrictionRef full{lim.friction(j) ? j : -1, sigma * lim.fv[j], sigma * lim.fc[j]};
-                Row start{sigma * s.a[j] * h, sigma * s.b[j], 0.0, sigma * s.c[j] - t, tol, full, {}};
-                Row end{sigma * e.a[j] * h, 0.0, sigma * e.b[j], sigma * e.c[j] - t, tol, {}, full};
-                ir.row[ir.n++] = start;
-                ir.row[ir.n++] = end;
-                if (needs_cross(lim, j, sigma, s.dq[j], e.dq[j], rest_start, rest_end, quick & (1u << j))) {
-                    const FrictionRef viscous{lim.fv[j] != 0.0 ? j : -1, sigma * lim.fv[j], 0.0};
-                    const FrictionRef coulomb{j, 0.0, sigma * lim.fc[j]};
-                    start.fx = viscous, start.fy = coulomb;
-                    end.fx = coulomb, end.fy = viscous;
-                    ir.row[ir.n++] = start;
-                    ir.row[ir.n++] = end;
+    auto add = [&](const Row& r) {
+        ir.row[ir.n++] = r;
+        if (r.fx.joint >= 0 || r.fy.joint >= 0) ir.friction = true;
+    };
+    TorqueForm forms[kMaxForms];
+    for (int j = 0; j < 2; ++j)
+        for (int side = 0; side < 2; ++side) {
+            const double sigma = side == 0 ? 1.0 : -1.0;
+            const bool quick_j = (quick & (1u << j)) != 0;
+            // The start's rows and the end's, then their cross rows where Coulomb friction changes quickly.
+            Row cross[2 * kMaxForms];
+            int n_cross = 0;
+            for (int end = 0; end < 2; ++end) {
+                const PointData& p = end == 0 ? s : e;
+                const int nf = torque_forms(lim, p, j, side, ((end == 0 ? at_speed0 : at_speed1) >> j) & 1u, f, forms);
+                for (int k = 0; k < nf; ++k) {
+                    const TorqueForm& t = forms[k];
+                    Row r{t.alpha * h, end == 0 ? t.beta : 0.0, end == 0 ? 0.0 : t.beta, t.gamma, t.tol, {}, {}};
+                    (end == 0 ? r.fx : r.fy) = t.speed;
+                    add(r);
+                    if (needs_cross(t.speed.cc != 0.0, sigma, s.dq[j], e.dq[j], rest_start, rest_end, quick_j)) {
+                        SpeedTerm own = t.speed;  // viscous and curve at its own end, Coulomb at the other's
+                        own.cc = 0.0;
+                        if (own.cv == 0.0 && !own.curve) own.joint = -1;
+                        (end == 0 ? r.fx : r.fy) = own;
+                        (end == 0 ? r.fy : r.fx) = SpeedTerm{j, 0.0, t.speed.cc, nullptr, 0.0};
+                        cross[n_cross++] = r;
+                    }
                 }
             }
+            for (int k = 0; k < n_cross; ++k) add(cross[k]);
+        }
     if (lim.acceleration)
         for (int j = 0; j < 2; ++j)
             for (int side = 0; side < 2; ++side) {
                 const double sigma = side == 0 ? 1.0 : -1.0;
                 const double am = lim.amax[j] * f.f[Factors::accel(j, side)], tol = kRowTolerance * lim.amax[j];
-                ir.row[ir.n++] = Row{sigma * s.dq[j] * h, sigma * s.ddq[j], 0.0, -am, tol, {}, {}};
-                ir.row[ir.n++] = Row{sigma * e.dq[j] * h, 0.0, sigma * e.ddq[j], -am, tol, {}, {}};
+                add(Row{sigma * s.dq[j] * h, sigma * s.ddq[j], 0.0, -am, tol, {}, {}});
+                add(Row{sigma * e.dq[j] * h, 0.0, sigma * e.ddq[j], -am, tol, {}, {}});
             }
     ir.x_cap = ir.y_cap = kInf;
     if (lim.velocity)
@@ -203,13 +318,18 @@ void build_rows(const Limits& lim, const PointData& s, const PointData& e, doubl
 struct RowInY {
     double x, k, q, base;  // g(y) = k (y - x) + q y + base + fy(y)
     double cv = 0.0, cc = 0.0, d = 0.0, inv_eps = 0.0;
+    // A torque-speed curve term -scale T(N |qd|) (root_below_curve takes it piece by piece; the other
+    // functions here take rows without it).
+    const DriveParameters* curve = nullptr;
+    double scale = 0.0;
     bool linear() const { return d == 0.0 || (cv == 0.0 && cc == 0.0); }
     bool concave() const { return (cv != 0.0 ? cv : cc) * d > 0.0; }
     double value(double y) const {
         double g = k * (y - x) + q * y + base;
-        if (!linear()) {
+        if (!linear() || curve) {
             const double qd = d * std::sqrt(y);
             g += cv * qd + cc * std::tanh(qd * inv_eps);
+            if (curve) g -= scale * peak_torque(*curve, curve->gear_ratio * qd);
         }
         return g;
     }
@@ -275,6 +395,63 @@ double root_below(const RowInY& g, double y0, double g0, double tol) {
     return a;
 }
 
+// The same for a row with a torque-speed curve: the curve is linear in the motor speed N |d| sqrt(y) on each
+// piece of its table, so on each piece the row is one of the kind above (its Coulomb term constant where
+// tanh is 1 over the whole piece); from the piece of y0 downwards.
+double root_below_curve(const RowInY& g, double y0, double g0, double tol) {
+    const DriveParameters& dr = *g.curve;
+    const std::vector<TorqueSpeedPoint>& table = dr.torque_speed;
+    const double wy = dr.gear_ratio * std::abs(g.d), sign = g.d > 0.0 ? 1.0 : -1.0;  // w_m = wy sqrt(y)
+    double hi = y0, g_hi = g0;
+    // The piece just below y0's motor speed: table[i - 1].speed < w <= table[i].speed (i = 0: below the first).
+    size_t i = 0;
+    const double w0 = wy * std::sqrt(y0);
+    while (i < table.size() && table[i].speed < w0) ++i;
+    for (;; --i) {
+        double w_lo = 0.0, t_lo = table.front().torque, m = 0.0;
+        if (i > 0) {
+            w_lo = table[i - 1].speed, t_lo = table[i - 1].torque;
+            if (i < table.size()) m = (table[i].torque - t_lo) / (table[i].speed - w_lo);
+        }
+        const double y_lo = sq(w_lo / wy);
+        RowInY piece = g;
+        piece.curve = nullptr;
+        piece.base -= g.scale * (t_lo - m * w_lo);  // -scale T = -scale (t_lo - m w_lo) - scale m N sgn(d) qd
+        piece.cv -= g.scale * m * dr.gear_ratio * sign;
+        if (piece.cc != 0.0 && std::abs(g.d) * std::sqrt(y_lo) * g.inv_eps >= 20.0) {
+            piece.base += piece.cc * sign;  // tanh(qd / eps) = sgn(d) on the whole piece
+            piece.cc = 0.0;
+        }
+        double r;
+        if (piece.cv * piece.cc < 0.0) {
+            // Friction and curve bend opposite ways: the first point from hi down where the row holds, by
+            // samples, then bisection.
+            r = -1.0;
+            double above = hi;
+            for (int k = 1; k <= 64; ++k) {
+                const double y = hi - (hi - y_lo) * k / 64.0;
+                if (piece.value(y) <= tol) {
+                    double lo = y;
+                    for (int it = 0; it < 100 && above - lo > 1e-16 * above; ++it) {
+                        const double mid = 0.5 * (lo + above);
+                        (piece.value(mid) <= tol ? lo : above) = mid;
+                    }
+                    r = lo;
+                    break;
+                }
+                above = y;
+            }
+        } else {
+            r = root_below(piece, hi, g_hi, tol);
+        }
+        if (r >= y_lo && r >= 0.0) return r;
+        if (i == 0 || !(y_lo > 0.0)) return -1.0;
+        hi = y_lo;
+        g_hi = g.value(hi);
+        if (g_hi <= tol) return hi;
+    }
+}
+
 // The largest y in [lo, hi] (and below the velocity limit) at which every row holds with x fixed;
 // -1 when there is none.
 double largest_y(const IntervalRows& ir, double x, double lo, double hi) {
@@ -301,8 +478,16 @@ double largest_y(const IntervalRows& ir, double x, double lo, double hi) {
         if (worst < 0) return y;
         const Row& r = ir.row[worst];
         RowInY g{x, r.k, r.q, base[worst]};
-        if (r.fy.joint >= 0) g.cv = r.fy.cv, g.cc = r.fy.cc, g.d = ir.d1[r.fy.joint], g.inv_eps = ir.inv_eps;
-        y = root_below(g, y, g_worst, r.tol);
+        if (r.fy.joint >= 0) {
+            g.d = ir.d1[r.fy.joint];
+            if (g.d == 0.0) {
+                g.base += speed_term(r.fy, 0.0, 0.0);  // the joint rests at the end: its speed term is constant
+            } else {
+                g.cv = r.fy.cv, g.cc = r.fy.cc, g.inv_eps = ir.inv_eps;
+                g.curve = r.fy.curve, g.scale = r.fy.scale;
+            }
+        }
+        y = g.curve ? root_below_curve(g, y, g_worst, r.tol) : root_below(g, y, g_worst, r.tol);
         if (y < lo) return y >= 0.0 && y >= lo - 1e-12 * lo ? lo : -1.0;
     }
     return -1.0;
@@ -477,21 +662,29 @@ Interval controllable(const IntervalRows& ir, const Interval& next, double guess
 
 // The largest x at one point at which the torque and acceleration limits leave some u (friction
 // linearised and re-linearised): the maximum velocity curve, for the phase plane.
-double dynamic_limit(const Limits& lim, const PointData& p, double guess) {
-    LinearSet<12> lp;
+double dynamic_limit(const Limits& lim, const PointData& p, unsigned at_speed, double guess) {
+    LinearSet<4 * kMaxForms + 5> lp;
+    TorqueForm forms[kMaxForms];
     double xg = std::max(guess, 1e-12), hi = kInf;
+    bool friction = false;
     for (int it = 0; it < kLinearisations; ++it) {
         lp.n = 0;
-        if (lim.torque)
-            for (int j = 0; j < 2; ++j) {
-                double f = 0.0, fs = 0.0;
-                if (lim.friction(j) && p.dq[j] != 0.0) {
-                    const double w = std::sqrt(xg), qd = p.dq[j] * w, th = std::tanh(qd * lim.inv_eps);
-                    f = lim.fv[j] * qd + lim.fc[j] * th;
-                    fs = p.dq[j] * (lim.fv[j] + lim.fc[j] * lim.inv_eps * (1.0 - th * th)) / (2.0 * w);
+        for (int j = 0; j < 2; ++j)
+            for (int side = 0; side < 2; ++side) {
+                const int nf = torque_forms(lim, p, j, side, (at_speed >> j) & 1u, Factors{}, forms);
+                for (int k = 0; k < nf; ++k) {
+                    const TorqueForm& t = forms[k];
+                    double f = 0.0, fs = 0.0;
+                    if (t.speed.joint >= 0 && p.dq[j] != 0.0) {
+                        const double qd = p.dq[j] * std::sqrt(xg);
+                        f = speed_term(t.speed, qd, std::tanh(qd * lim.inv_eps));
+                        fs = speed_slope(t.speed, p.dq[j], xg, xg, lim.inv_eps);
+                        friction = true;
+                    } else if (t.speed.joint >= 0) {
+                        f = speed_term(t.speed, 0.0, 0.0);
+                    }
+                    lp.add(t.alpha, t.beta + fs, -(t.gamma + f - fs * xg));
                 }
-                for (double sigma : {1.0, -1.0})
-                    lp.add(sigma * p.a[j], sigma * (p.b[j] + fs), lim.tmax[j] - sigma * (p.c[j] + f - fs * xg));
             }
         if (lim.acceleration)
             for (int j = 0; j < 2; ++j)
@@ -499,7 +692,7 @@ double dynamic_limit(const Limits& lim, const PointData& p, double guess) {
         lp.add(0.0, -1.0, 0.0);
         const Interval xs = feasible_x(lp);
         if (xs.empty() || !std::isfinite(xs.hi)) return xs.empty() ? 0.0 : kInf;
-        const bool settled = !lim.friction(0) && !lim.friction(1) ? true : std::abs(xs.hi - hi) <= 1e-9 * xs.hi;
+        const bool settled = !friction ? true : std::abs(xs.hi - hi) <= 1e-9 * xs.hi;
         hi = xs.hi;
         if (settled) break;
         xg = std::max(hi, 1e-12);
@@ -523,6 +716,16 @@ BindingLimit most_used_limit(const RobotModel& model, const Vec2& q, const Vec2&
     if (p.max_torque) consider(p.max_torque, inverse_dynamics(model, q, qd, qdd), LimitKind::torque);
     consider(p.max_velocity, qd, LimitKind::velocity);
     consider(p.max_acceleration, qdd, LimitKind::acceleration);
+    if (model.has_drives()) {
+        const Vec2 tau_m = motor_torques(model, q, qd, qdd);
+        for (int j = 0; j < 2; ++j) {
+            const DriveParameters& d = model.drive(j);
+            const double w = motor_speed(d, qd[j]), curve = peak_torque(d, w);
+            const double rt = curve > 0.0 ? std::abs(tau_m[j]) / curve : kInf, rw = std::abs(w) / d.max_speed;
+            if (rt > ratio) ratio = rt, limit = {LimitKind::motor_torque, j};
+            if (rw > ratio) ratio = rw, limit = {LimitKind::motor_speed, j};
+        }
+    }
     return limit;
 }
 
@@ -559,6 +762,10 @@ public:
     double smallest_factor = 1.0;
     int passes = 0;
     Limits lim;
+    // Per grid point, the joints (bits) whose speed in the last solution was beyond 16 s, where a drive's
+    // braking rows take the back-driven efficiency (torque_forms): none at first. A faster solution only
+    // raises speeds, and the check between grid points (which includes them) holds the true model.
+    std::vector<unsigned> at_speed;
 
     void run();
 
@@ -567,9 +774,10 @@ private:
     void forward();
     bool tighten();  // true where some limit was exceeded between grid points (and is now tightened)
     bool resolve_coulomb();  // true where the Coulomb bound of an interval was dropped
+    bool resolve_efficiency();  // true where a drive's braking rows now take the back-driven efficiency
     void rows_of(size_t i, IntervalRows& ir) const {
         build_rows(lim, right[i], left(i + 1), s[i + 1] - s[i], factors_.empty() ? kNoFactors : factors_[i], rest_[i], rest_[i + 1],
-                   quick_[i], ir);
+                   quick_[i], at_speed[i], at_speed[i + 1], ir);
     }
 
     std::string where(double at) const {
@@ -696,6 +904,7 @@ Solver::Solver(const RobotModel& model, const JointPath& path, double length, co
     }
     sample_begin_[n - 1] = sample_theta_.size();
     quick_.assign(n - 1, 3u);
+    at_speed.assign(n, 0u);
 }
 
 void Solver::run() {
@@ -703,7 +912,9 @@ void Solver::run() {
         backward();
         forward();
         const bool relaxed = passes == 1 && lim.coulomb() && resolve_coulomb();
-        if (!tighten() && !relaxed) break;
+        const bool braking = lim.drives() && resolve_efficiency();
+        const bool tightened = tighten();
+        if (!tightened && !relaxed && !braking) break;
     }
     passes = std::min(passes, kMaxPasses);
     for (const Factors& f : factors_) smallest_factor = std::min(smallest_factor, f.smallest());  // (none: 1)
@@ -714,7 +925,7 @@ void Solver::backward() {
     k.assign(n, Interval{0.0, 0.0});
     const double x_end = pinned_.back();
     k[n - 1] = {x_end, x_end};
-    const double end_limit = std::min(dynamic_limit(lim, left(n - 1), x_end), [&] {
+    const double end_limit = std::min(dynamic_limit(lim, left(n - 1), at_speed[n - 1], x_end), [&] {
         double cap = kInf;
         if (lim.velocity)
             for (int j = 0; j < 2; ++j)
@@ -805,15 +1016,32 @@ bool Solver::resolve_coulomb() {
     bool any = false;
     for (size_t i = 0; i + 1 < s.size(); ++i)
         for (int j = 0; j < 2; ++j) {
-            if (!(quick_[i] & (1u << j)) || lim.fc[j] == 0.0) continue;
+            if (!(quick_[i] & (1u << j)) || !lim.coulomb(j)) continue;
             const double qd0 = right[i].dq[j] * std::sqrt(x[i]), qd1 = left(i + 1).dq[j] * std::sqrt(x[i + 1]);
             const double eps = 1.0 / lim.inv_eps;
             const bool slow = std::abs(qd1 - qd0) <= 0.5 * eps && !rest_[i] && !rest_[i + 1];
             const bool saturated = qd0 * qd1 > 0.0 && std::min(std::abs(qd0), std::abs(qd1)) > 10.0 * eps;
             if (!slow && !saturated) continue;
             quick_[i] &= ~(1u << j);
-            const double c0 = std::tanh(qd0 * lim.inv_eps), c1 = std::tanh(qd1 * lim.inv_eps);
-            if (lim.fc[j] * std::abs(c1 - c0) > 1e-9 * lim.tmax[j]) any = true;
+            const double change = std::abs(std::tanh(qd1 * lim.inv_eps) - std::tanh(qd0 * lim.inv_eps));
+            if (lim.torque && lim.fc[j] * change > 1e-9 * lim.tmax[j]) any = true;
+            const DriveLimit& dl = lim.drive[j];
+            if (dl.d && (dl.cm + dl.e_motoring * lim.fc[j]) * change > 1e-9 * dl.stall) any = true;
+        }
+    return any;
+}
+
+bool Solver::resolve_efficiency() {
+    bool any = false;
+    const double fast = 16.0 * lim.smoothing;
+    for (size_t i = 0; i < s.size(); ++i)
+        for (int j = 0; j < 2; ++j) {
+            if ((at_speed[i] >> j) & 1u || !lim.drive[j].d || lim.drive[j].d->efficiency == 1.0) continue;
+            const double w = std::sqrt(x[i]);
+            if (std::abs(right[i].dq[j]) * w >= fast && std::abs(left(i).dq[j]) * w >= fast) {
+                at_speed[i] |= 1u << j;
+                any = true;
+            }
         }
     return any;
 }
@@ -840,8 +1068,8 @@ bool Solver::tighten() {
             coulomb0[j] = lim.fc[j] * std::tanh(right[i].dq[j] * std::sqrt(xi) * lim.inv_eps);
             coulomb1[j] = lim.fc[j] * std::tanh(left(i + 1).dq[j] * std::sqrt(xe) * lim.inv_eps);
             for (int side = 0; side < 2; ++side)
-                cross[j][side] = needs_cross(lim, j, side == 0 ? 1.0 : -1.0, right[i].dq[j], left(i + 1).dq[j], rest_[i],
-                                             rest_[i + 1], quick_[i] & (1u << j));
+                cross[j][side] = needs_cross(lim.torque && lim.fc[j] != 0.0, side == 0 ? 1.0 : -1.0, right[i].dq[j],
+                                             left(i + 1).dq[j], rest_[i], rest_[i + 1], quick_[i] & (1u << j));
         }
         for (int h = 0; h < m; ++h) {
             const double th = h == 0 ? 0.0 : h == m - 1 ? 1.0 : sample_theta_[b + static_cast<size_t>(h) - 1];
@@ -860,6 +1088,12 @@ bool Solver::tighten() {
                 value[Factors::accel(j, 0)][h] = qdd;
                 value[Factors::accel(j, 1)][h] = -qdd;
                 value[Factors::velocity(j)][h] = std::abs(qd);
+                if (const DriveLimit& dl = lim.drive[j]; dl.d) {  // the true motor torque over the curve there
+                    const double tau_m = motor_torque(*dl.d, rest + coulomb, qd, qdd, lim.smoothing);
+                    const double curve = std::max(peak_torque(*dl.d, dl.d->gear_ratio * qd), 1e-12 * dl.stall);
+                    value[Factors::motor(j, 0)][h] = tau_m / curve;
+                    value[Factors::motor(j, 1)][h] = -tau_m / curve;
+                }
             }
         }
         // A limit exceeded here is lowered here by 1.5 times the excess, and on the neighbouring intervals
@@ -882,6 +1116,7 @@ bool Solver::tighten() {
                 if (lim.torque) check(Factors::torque(j, side), lim.tmax[j]);
                 if (lim.acceleration) check(Factors::accel(j, side), lim.amax[j]);
                 if (lim.velocity && side == 0) check(Factors::velocity(j), lim.vmax[j]);
+                if (lim.drive[j].d) check(Factors::motor(j, side), 1.0);
             }
     }
     return any;
@@ -892,8 +1127,8 @@ bool Solver::tighten() {
 TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath& path, double length,
                                        const TimeOptimalOptions& options) {
     const RobotParameters& p = model.parameters();
-    if (!p.max_torque && !p.max_velocity && !p.max_acceleration)
-        throw std::invalid_argument("a time-optimal profile needs robot.max_torque, max_velocity or max_acceleration");
+    if (!p.max_torque && !p.max_velocity && !p.max_acceleration && !p.drives)
+        throw std::invalid_argument("a time-optimal profile needs robot.max_torque, max_velocity, max_acceleration or drives");
     if (!(length > 0.0) || (options.grid_points.empty() && options.grid < 2))
         throw std::invalid_argument("a time-optimal profile needs a path and a grid");
     if (!(options.v0 >= 0.0) || !(options.v1 >= 0.0) || !std::isfinite(options.v0) || !std::isfinite(options.v1))
@@ -918,10 +1153,10 @@ TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath&
         ph.s = s_[i];
         ph.sd = std::sqrt(x_[i]);
         ph.sd_velocity = kInf;
-        if (p.max_velocity)
+        if (solver.lim.velocity)  // the joints' and the motors' speed limits
             for (int j = 0; j < 2; ++j)
-                if (pd.dq[j] != 0.0) ph.sd_velocity = std::min(ph.sd_velocity, (*p.max_velocity)[j] / std::abs(pd.dq[j]));
-        mvc = dynamic_limit(solver.lim, pd, std::isfinite(mvc) && mvc > 0.0 ? mvc : std::max(solver.k[i].hi, 1.0));
+                if (pd.dq[j] != 0.0) ph.sd_velocity = std::min(ph.sd_velocity, solver.lim.vmax[j] / std::abs(pd.dq[j]));
+        mvc = dynamic_limit(solver.lim, pd, solver.at_speed[i], std::isfinite(mvc) && mvc > 0.0 ? mvc : std::max(solver.k[i].hi, 1.0));
         ph.sd_dynamic = std::sqrt(std::max(mvc, 0.0));
         ph.sd_controllable = std::sqrt(std::max(solver.k[i].hi, 0.0));
         ph.binding = most_used_limit(model, q, pd.dq * ph.sd, pd.dq * u_[i] + pd.ddq * x_[i]);

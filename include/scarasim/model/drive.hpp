@@ -41,6 +41,10 @@ void validate_drive(const DriveParameters& drive, const std::string& key);
 /// The peak motor torque available at motor speed |w_m| [N m] (the curve, piecewise linear).
 double peak_torque(const DriveParameters& drive, double motor_speed);
 
+/// d peak_torque / d|w_m| at motor speed |w_m| [N m s/rad]: the slope of the curve's piece that starts at
+/// or below |w_m| (0 below the first point and beyond the last).
+double peak_torque_slope(const DriveParameters& drive, double motor_speed);
+
 /// w_m = N qd [rad/s].
 inline double motor_speed(const DriveParameters& drive, double qd) { return drive.gear_ratio * qd; }
 

@@ -9,7 +9,12 @@
 //   f(qd) = F_v qd + F_c tanh(qd / eps) (the model's friction_torque),  |tau_j| <= tau_max_j,
 //   |q'_j| sqrt(x) <= vmax_j,  |q'_j u + q''_j x| <= amax_j,
 // with q' = dq/ds, q'' = d2q/ds2. Each interval holds them at both of its ends with its one u; for a
-// fixed x the admissible u is an exact interval. A backward pass computes the controllable sets K_i
+// fixed x the admissible u is an exact interval.
+// With robot.drives the motors' limits too (model/drive.hpp): |tau_m| <= T(N |qd|), the torque-speed
+// curve, with tau_m = J_m N qdd + b_m N qd + c_m tanh(qd / eps) + e tau, e = 1 / (N eta) where the motor
+// drives the load and eta / N where the load drives back (the rows of both pieces, src/motion/time_optimal.cpp
+// torque_forms), and |N qd| <= max_speed as a velocity limit; T piecewise linear in the motor speed is taken
+// piece by piece. A backward pass computes the controllable sets K_i
 // (the x from which the end can still be reached), a forward pass takes the largest admissible u at
 // each point; the limits are then checked between grid points and, where one is exceeded there, that
 // limit alone is tightened on that interval.
@@ -68,12 +73,15 @@ private:
     double s_;
 };
 
-/// The limits a time-optimal profile is held to.
-enum class LimitKind { none, torque, velocity, acceleration };
-inline constexpr NameTable<LimitKind, 4> kLimitKindNames{{{LimitKind::none, "none"},
+/// The limits a time-optimal profile is held to: the joints' (robot.max_torque, max_velocity,
+/// max_acceleration) and, with robot.drives, the motors' (the torque-speed curve, max_speed).
+enum class LimitKind { none, torque, velocity, acceleration, motor_torque, motor_speed };
+inline constexpr NameTable<LimitKind, 6> kLimitKindNames{{{LimitKind::none, "none"},
                                                          {LimitKind::torque, "torque"},
                                                          {LimitKind::velocity, "velocity"},
-                                                         {LimitKind::acceleration, "acceleration"}}};
+                                                         {LimitKind::acceleration, "acceleration"},
+                                                         {LimitKind::motor_torque, "motor_torque"},
+                                                         {LimitKind::motor_speed, "motor_speed"}}};
 inline const char* to_string(LimitKind kind) { return name_in(kLimitKindNames, kind); }
 
 /// A limit of one joint (joint -1 with LimitKind::none: no limit is near).
@@ -86,8 +94,8 @@ struct BindingLimit {
 struct PhasePoint {
     double s;                ///< [path unit]
     double sd;               ///< time-optimal path speed [path unit / s]
-    double sd_velocity;      ///< the joint-velocity limit curve (inf where none)
-    double sd_dynamic;       ///< the largest speed at which torque and acceleration limits leave some u
+    double sd_velocity;      ///< the joint- and motor-speed limit curve (inf where none)
+    double sd_dynamic;       ///< the largest speed at which torque (joint, motor) and acceleration limits leave some u
     double sd_controllable;  ///< the largest speed from which the end can still be reached
     BindingLimit binding;    ///< the limit closest to active there
 };
