@@ -13,6 +13,7 @@
 #include "scarasim/app/run.hpp"
 #include "scarasim/io/task_file.hpp"
 #include "scarasim/model/dynamics.hpp"
+#include "scarasim/motion/continuous_scan.hpp"
 #include "scarasim/motion/plan_check.hpp"
 #include "scarasim/motion/planner.hpp"
 
@@ -313,6 +314,33 @@ TEST(PlanCheck, FeasiblePlansRunWithoutJointLimitEvents) {
             EXPECT_FALSE(r.simulation->limit_event);
         }
     fs::remove_all(dir);
+}
+
+// A quantity with a corner narrower than the grid (a motor torque riding its limit over a torque-speed
+// curve with a corner: a bump of one planner interval where the motor speed passes the corner) is seen
+// once the instants where the speed passes the corner are grid points.
+TEST(ContinuousScanCorners, ACornerBetweenGridPointsIsSeen) {
+    constexpr double kCorner = 503.3, kHeight = 3e-5;  // motor speed of the corner [rad/s]; the bump
+    auto motion = [](double t) {
+        MotionState s;
+        s.t = t;
+        s.q = Vec2(t, 0.0);
+        s.w_m = Vec2(1000.0 * t, 0.0);
+        return s;
+    };
+    // On a plateau just below 1 that wiggles (so that grid maxima lie elsewhere), a tent 1e-4 s wide.
+    const Quantity ratio = [](const MotionState& s) {
+        return 1.0 - 1e-7 + 1e-9 * std::sin(2.0 * kPi * 37.0 * s.t) + kHeight * std::max(0.0, 1.0 - std::abs(s.w_m[0] - kCorner) / 0.05);
+    };
+    ContinuousScan scan(motion, {0.0, 1.0});
+    scan.add_crossings({[](const MotionState& s) { return std::abs(s.w_m[0]) - kCorner; }});
+    const std::vector<Excursion> over = scan.above(ratio, 1.0 + 1e-6);
+    ASSERT_EQ(over.size(), 1u);
+    EXPECT_NEAR(over[0].worst.t, kCorner / 1000.0, 1e-12);
+    EXPECT_NEAR(over[0].worst.value, 1.0 - 1e-7 + 1e-9 * std::sin(2.0 * kPi * 37.0 * kCorner / 1000.0) + kHeight, 1e-12);
+    EXPECT_NEAR(scan.maximum(ratio).value, over[0].worst.value, 1e-15);
+    // The grid stays in time order.
+    for (size_t k = 1; k < scan.grid().size(); ++k) ASSERT_LT(scan.grid()[k - 1].t, scan.grid()[k].t);
 }
 
 }  // namespace

@@ -325,5 +325,127 @@ TEST(TimeOptimalEndSpeeds, AskedSpeedsAreHonouredOrRefused) {
     }
 }
 
+// ---------------------------------------------------------------------------------------------------
+// Under drive limits (robot.drives): identities with the joint-side limits, and the limits on samples.
+
+// A task on the 0.55 preset with drives and no joint torque or acceleration limits; `drive1` and `drive2`
+// are the drives' flow maps.
+Task drive_task(const std::string& drive1, const std::string& drive2, const std::string& extra_robot = "",
+                const std::string& motion = "  - {type: line, to: [0.40, 0.15], profile: time_optimal}\n"
+                                             "  - {type: line, to: [0.40, -0.15], profile: time_optimal}\n") {
+    return parse_task("robot:\n  preset: irb910sc-0.55\n  payload: 3.0\n" + extra_robot + "  drives:\n    - " + drive1 +
+                          "\n    - " + drive2 + "\nstart: {xy: [0.40, -0.15], elbow: righty}\nmotion:\n" + motion,
+                      "d.yaml", TaskFormat::yaml);
+}
+
+Task joint_task(const std::string& extra_robot,
+                const std::string& motion = "  - {type: line, to: [0.40, 0.15], profile: time_optimal}\n"
+                                            "  - {type: line, to: [0.40, -0.15], profile: time_optimal}\n") {
+    return parse_task("robot:\n  preset: irb910sc-0.55\n  payload: 3.0\n" + extra_robot +
+                          "start: {xy: [0.40, -0.15], elbow: righty}\nmotion:\n" + motion,
+                      "j.yaml", TaskFormat::yaml);
+}
+
+struct PlannedTask {
+    RobotModel model;
+    Trajectory trajectory;
+};
+
+PlannedTask plan_task(const Task& task) {
+    RobotModel model(task.robot);
+    Trajectory t = task.in_file([&] { return plan_motion(model, resolve_start(model, task.start), task.motion); });
+    return {model, t};
+}
+
+const char* kLossless1 = "{gear_ratio: 80, efficiency: 1, torque_speed: [[0, 3.8]], rated_torque: 1, max_speed: 1e9}";
+const char* kLossless2 = "{gear_ratio: 50, efficiency: 1, torque_speed: [[0, 2.23]], rated_torque: 1, max_speed: 1e9}";
+
+// An ideal gear (eta = 1), no rotor inertia or motor friction and a flat curve T: |tau_m| = |tau| / N <= T
+// is the joint torque limit N T. The two are solved through different rows (motor rows with the curve and
+// the joint friction scaled by 1 / N, joint rows): the same profile.
+TEST(TimeOptimalDrives, ALosslessDriveIsAJointTorqueLimit) {
+    const PlannedTask d = plan_task(drive_task(kLossless1, kLossless2));
+    const PlannedTask j = plan_task(joint_task("  max_torque: [304, 111.5]\n"));
+    EXPECT_NEAR(d.trajectory.duration(), j.trajectory.duration(), 1e-9 * j.trajectory.duration());
+    EXPECT_GT(d.trajectory.duration(), 0.1);
+}
+
+// The motor speed limit is the joint speed limit max_speed / N.
+TEST(TimeOptimalDrives, MotorSpeedIsAJointSpeedLimit) {
+    // 3000 rpm / 80 = 37.5 rpm = 225 deg/s at joint 1; 5000 rpm / 50 = 100 rpm = 600 deg/s at joint 2.
+    const PlannedTask d = plan_task(drive_task(
+        "{gear_ratio: 80, efficiency: 1, torque_speed: [[0, 3.8]], rated_torque: 1, max_speed: 3000}",
+        "{gear_ratio: 50, efficiency: 1, torque_speed: [[0, 2.23]], rated_torque: 1, max_speed: 5000}"));
+    const PlannedTask j = plan_task(joint_task("  max_torque: [304, 111.5]\n  max_velocity: [225, 600]\n"));
+    EXPECT_NEAR(d.trajectory.duration(), j.trajectory.duration(), 1e-9 * j.trajectory.duration());
+    const PlannedTask fast = plan_task(drive_task(kLossless1, kLossless2));
+    EXPECT_GT(d.trajectory.duration(), fast.trajectory.duration() * 1.01);  // the speed limit binds
+}
+
+// Joint 1's rotor, reflected, is N^2 J_m on M_11 alone, as link 1's own inertia is (M_11 = I_1 + ...): a
+// lossless drive with a rotor on joint 1 is the joint torque limit N T on an arm whose link 1 has N^2 J_m
+// more inertia. (Joint 2's rotor adds to M_22 only, which no link parameter does.)
+TEST(TimeOptimalDrives, ARotorIsInertiaOnItsJoint) {
+    const double jm = 3.9e-5, n = 80.0;
+    const Task base = joint_task("");
+    const double i1 = base.robot.links[0].inertia;
+    const PlannedTask d = plan_task(drive_task(
+        "{gear_ratio: 80, rotor_inertia: 3.9e-5, efficiency: 1, torque_speed: [[0, 3.8]], rated_torque: 1, max_speed: 1e9}",
+        kLossless2));
+    Task heavier = joint_task("  max_torque: [304, 111.5]\n");
+    heavier.robot.links[0].inertia = i1 + n * n * jm;
+    const PlannedTask j = plan_task(heavier);
+    EXPECT_NEAR(d.trajectory.duration(), j.trajectory.duration(), 1e-9 * j.trajectory.duration());
+    const PlannedTask light = plan_task(drive_task(kLossless1, kLossless2));
+    EXPECT_GT(d.trajectory.duration(), light.trajectory.duration() * 1.01);  // the rotor costs time
+}
+
+// The assumed drives of configs/drives_0.55.yaml alone (no joint torque or acceleration limits), with a
+// curve that falls at speed: the motor limits hold on every sample of the continuous motion (check_plan's
+// scan) and on a 20 kHz sampling, and bind (one of them is active somewhere: the profile is not slack).
+TEST(TimeOptimalDrives, MotorLimitsHoldOnEverySampleAndBind) {
+    const std::string d1 = "{gear_ratio: 80, rotor_inertia: 0.39e-4, efficiency: 0.8, friction: {viscous: 2.0e-5, coulomb: 0.02}, "
+                           "torque_speed: [[0, 3.8], [2000, 3.8], [5000, 1.0]], rated_torque: 1.27, max_speed: 6000}";
+    const std::string d2 = "{gear_ratio: 50, rotor_inertia: 0.16e-4, efficiency: 0.8, friction: {viscous: 1.0e-5, coulomb: 0.01}, "
+                           "torque_speed: [[0, 2.23], [2000, 2.23], [5000, 0.8]], rated_torque: 0.637, max_speed: 6000}";
+    for (const char* payload : {"0.0", "6.0"}) {
+        SCOPED_TRACE(payload);
+        Task task = drive_task(d1, d2);
+        task.robot.payload = std::stod(payload);
+        const PlannedTask p = plan_task(task);
+        const PlanReport report = check_plan(p.trajectory, p.model);
+        EXPECT_TRUE(report.feasible()) << (report.feasible() ? "" : task.describe(report.violations.front()));
+        ASSERT_TRUE(report.drives.has_value());
+        double most = 0.0;
+        for (const PlanRow& row : sample_plan(p.trajectory, p.model, 20000.0)) {
+            for (int j = 0; j < 2; ++j) {
+                const DriveParameters& d = p.model.drive(j);
+                const double ratio = std::abs(row.tau_m[j]) / peak_torque(d, row.w_m[j]);
+                ASSERT_LE(ratio, 1.0 + 1e-6) << "joint " << j + 1 << " t = " << row.sample.t;
+                ASSERT_LE(std::abs(row.w_m[j]), d.max_speed * (1.0 + 1e-6));
+                most = std::max(most, ratio);
+            }
+        }
+        EXPECT_GT(most, 0.999);
+        EXPECT_GT((*report.drives)[0].peak_ratio, 0.999);
+    }
+}
+
+// A lossy gear costs time, and the cycle time depends on the gear ratio with an optimum between: a low
+// ratio is torque-bound, a high one speed-bound (the motor's max_speed / N) and burdened by N^2 J_m.
+TEST(TimeOptimalDrives, CycleTimeDependsOnEfficiencyAndRatio) {
+    auto drive1 = [](double n, double eta) {
+        return "{gear_ratio: " + std::to_string(n) + ", rotor_inertia: 0.39e-4, efficiency: " + std::to_string(eta) +
+               ", torque_speed: [[0, 3.8], [4000, 3.8], [6000, 2.0]], rated_torque: 1.27, max_speed: 6000}";
+    };
+    const std::string d2 = "{gear_ratio: 50, rotor_inertia: 0.16e-4, efficiency: 0.8, torque_speed: [[0, 2.23], [4000, 2.23], "
+                           "[6000, 1.1]], rated_torque: 0.637, max_speed: 6000}";
+    auto cycle = [&](double n, double eta) { return plan_task(drive_task(drive1(n, eta), d2)).trajectory.duration(); };
+    EXPECT_GT(cycle(80, 0.7), cycle(80, 0.9) * 1.001);
+    const double low = cycle(30, 0.8), mid = cycle(80, 0.8), high = cycle(200, 0.8);
+    EXPECT_LT(mid, low * 0.95);
+    EXPECT_LT(mid, high * 0.95);
+}
+
 }  // namespace
 }  // namespace scarasim

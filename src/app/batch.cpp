@@ -134,7 +134,7 @@ Outcome outcome_of_run(const RunResult& r) {
     o.exit_code = r.exit_code;
     o.status = status_of(r.exit_code);
     o.error = r.error;
-    if (r.exit_code == 0 && r.plan) {
+    if (r.plan && r.plan->feasible()) {  // (also when the run failed after it: a motor that overheats)
         o.duration = r.plan->metrics.duration;
         o.peak_tau1 = r.plan->metrics.peak_tau[0];
         o.peak_tau2 = r.plan->metrics.peak_tau[1];
@@ -179,14 +179,14 @@ std::optional<Outcome> earlier_run(const std::filesystem::path& folder, const Ta
     o.error = text(j.find("error"));
     o.resumed = true;
     auto number = [](const JsonValue* v) { return v && v->is_number() ? std::optional<double>(v->number) : std::nullopt; };
-    if (o.exit_code == 0 && plan && plan->kind == JsonValue::Kind::object) {
+    if (o.exit_code != 2 && plan && plan->kind == JsonValue::Kind::object) {  // (null figures: not feasible)
         o.duration = number(plan->find("duration"));
         const JsonValue* tau = plan->find("peak_tau");
         if (tau && tau->kind == JsonValue::Kind::array && tau->items.size() == 2) {
             o.peak_tau1 = number(&tau->items[0]);
             o.peak_tau2 = number(&tau->items[1]);
         }
-        if (sim && sim->kind == JsonValue::Kind::object) o.max_e_xy = number(sim->find("max_e_xy"));
+        if (o.exit_code == 0 && sim && sim->kind == JsonValue::Kind::object) o.max_e_xy = number(sim->find("max_e_xy"));
     }
     const JsonValue* drives = plan && plan->kind == JsonValue::Kind::object ? plan->find("drives") : nullptr;
     if (drives && drives->kind == JsonValue::Kind::array && drives->items.size() == 2) {

@@ -287,6 +287,43 @@ std::vector<Excursion> ContinuousScan::above(const Quantity& f, double level) co
     return out;
 }
 
+void ContinuousScan::add_crossings(const std::vector<Quantity>& crossings) {
+    if (crossings.empty()) return;
+    std::vector<MotionState> states;
+    std::vector<Piece> pieces;
+    std::vector<double> at;
+    states.reserve(states_.size() + 16);
+    for (const Piece& piece : pieces_) {
+        const size_t begin = states.size();
+        for (size_t k = piece.begin; k < piece.end; ++k) {
+            states.push_back(states_[k]);
+            if (k + 1 == piece.end) break;
+            at.clear();
+            for (const Quantity& g : crossings) {
+                const double a = g(states_[k]), b = g(states_[k + 1]);
+                if (!std::isfinite(a) || !std::isfinite(b) || (a > 0.0) == (b > 0.0)) continue;
+                double lo = states_[k].t, hi = states_[k + 1].t;  // g(lo) on a's side
+                for (int i = 0; i < kBisections; ++i) {
+                    const double mid = 0.5 * (lo + hi);
+                    if (mid == lo || mid == hi) break;
+                    const double v = g(motion_(mid));
+                    if (!std::isfinite(v)) break;
+                    ((v > 0.0) == (a > 0.0) ? lo : hi) = mid;
+                }
+                if (lo > states_[k].t) at.push_back(lo);
+                if (hi < states_[k + 1].t) at.push_back(hi);  // both sides of the corner
+            }
+            std::sort(at.begin(), at.end());
+            at.erase(std::unique(at.begin(), at.end()), at.end());
+            for (double t : at) states.push_back(motion_(t));
+        }
+        pieces.push_back({begin, states.size()});
+    }
+    states_.swap(states);
+    pieces_.swap(pieces);
+    gauss_.clear();
+}
+
 void ContinuousScan::gauss_points() const {
     if (!gauss_.empty()) return;
     const double node = std::sqrt(0.6);

@@ -51,7 +51,18 @@ struct SegmentJudge {
           index(i),
           segment(tr.segments()[i]),
           scan([&tr, &m, i](double t) { return segment_state(tr, m, i, t); }, global_breakpoints(tr.segments()[i])),
-          violations(out) {}
+          violations(out) {
+        // A motor torque over its torque-speed curve has a corner where the motor speed passes one of the
+        // curve's points: those instants are grid points (a peak there can be narrower than the grid).
+        if (m.has_drives()) {
+            std::vector<Quantity> corners;
+            for (int j = 0; j < 2; ++j)
+                for (const TorqueSpeedPoint& p : m.drive(j).torque_speed)
+                    if (p.speed > 0.0)
+                        corners.push_back([j, w = p.speed](const MotionState& s) { return std::abs(s.w_m[j]) - w; });
+            scan.add_crossings(corners);
+        }
+    }
 
     static std::vector<double> global_breakpoints(const Segment& s) {
         std::vector<double> times = s.breakpoints();

@@ -787,6 +787,13 @@ private:
         return speed_ ? speed_(at, std::sqrt(x)) : format_significant(std::sqrt(x));
     }
 
+    // The motor torque over the curve at the point of interval i where joint j's motor speed passes the
+    // curve's point of speed w (between theta0 and theta1 of the interval, where it is below and above):
+    // the ratio's corner, which samples miss.
+    double curve_corner_ratio(size_t i, int j, double w, double theta0, double theta1) const;
+
+    const RobotModel& model_;
+    const JointPath& path_;
     std::function<std::string(double)> describe_;
     std::function<std::string(double, double)> speed_;
     std::vector<double> pinned_;  // x prescribed at each grid point (NaN: free)
@@ -805,7 +812,7 @@ private:
 };
 
 Solver::Solver(const RobotModel& model, const JointPath& path, double length, const TimeOptimalOptions& options)
-    : lim(limits_of(model)), describe_(options.describe_position), speed_(options.describe_speed) {
+    : lim(limits_of(model)), model_(model), path_(path), describe_(options.describe_position), speed_(options.describe_speed) {
     // The grid: uniform or given, with points moved onto the breakpoints and the prescribed speeds.
     if (!options.grid_points.empty()) {
         s = options.grid_points;
@@ -1096,10 +1103,32 @@ bool Solver::tighten() {
                 }
             }
         }
+        // Where a motor speed passes a corner of its curve between two samples, the ratio there.
+        double corner[kLimits];
+        std::fill(corner, corner + kLimits, -kInf);
+        for (int j = 0; j < 2; ++j) {
+            const DriveLimit& dl = lim.drive[j];
+            if (!dl.d) continue;
+            for (int h = 0; h + 1 < m; ++h) {
+                const PointData& p0 = h == 0 ? right[i] : sample_point_[b + static_cast<size_t>(h) - 1];
+                const PointData& p1 = h + 1 == m - 1 ? left(i + 1) : sample_point_[b + static_cast<size_t>(h)];
+                auto speed = [&](const PointData& p, double th) {
+                    return dl.d->gear_ratio * std::abs(p.dq[j]) * std::sqrt(std::max(xi + th * (xe - xi), 0.0));
+                };
+                const double w0 = speed(p0, theta[h]), w1 = speed(p1, theta[h + 1]);
+                for (const TorqueSpeedPoint& c : dl.d->torque_speed) {
+                    if (!(c.speed > 0.0) || (w0 > c.speed) == (w1 > c.speed)) continue;
+                    const double r = w0 < c.speed ? curve_corner_ratio(i, j, c.speed, theta[h], theta[h + 1])
+                                                  : curve_corner_ratio(i, j, c.speed, theta[h + 1], theta[h]);
+                    corner[Factors::motor(j, 0)] = std::max(corner[Factors::motor(j, 0)], r);
+                    corner[Factors::motor(j, 1)] = std::max(corner[Factors::motor(j, 1)], -r);
+                }
+            }
+        }
         // A limit exceeded here is lowered here by 1.5 times the excess, and on the neighbouring intervals
         // by the excess (they are next to bind, and the profile would zig-zag between them).
         auto check = [&](int l, double limit) {
-            const double ratio = estimated_maximum(theta, value[l], m) / limit;
+            const double ratio = std::max(estimated_maximum(theta, value[l], m), corner[l]) / limit;
             if (!(ratio > 1.0 + kBetweenTolerance)) return;
             if (factors_.empty()) factors_.assign(n - 1, Factors{});
             auto lower = [&](size_t at, double by) {
@@ -1120,6 +1149,31 @@ bool Solver::tighten() {
             }
     }
     return any;
+}
+
+double Solver::curve_corner_ratio(size_t i, int j, double w, double below, double above) const {
+    const DriveParameters& d = *lim.drive[j].d;
+    const double xi = x[i], xe = x[i + 1], ui = u[i], delta = s[i + 1] - s[i];
+    auto at = [&](double th, double& ratio) {  // the motor speed there; its torque over the curve in `ratio`
+        const PointData p = point_data(model_, path_(s[i] + th * delta));
+        const double xs = std::max(xi + th * (xe - xi), 0.0), qd = p.dq[j] * std::sqrt(xs);
+        const double qdd = p.dq[j] * ui + p.ddq[j] * xs;
+        const double tau = p.a[j] * ui + p.b[j] * xs + p.c[j] + lim.fv[j] * qd + lim.fc[j] * std::tanh(qd * lim.inv_eps);
+        const double curve = std::max(peak_torque(d, d.gear_ratio * qd), 1e-12 * lim.drive[j].stall);
+        ratio = motor_torque(d, tau, qd, qdd, lim.smoothing) / curve;
+        return d.gear_ratio * std::abs(qd);
+    };
+    double ratio = 0.0;
+    for (int it = 0; it < 50 && std::abs(above - below) > 1e-15; ++it) {
+        const double mid = 0.5 * (below + above);
+        (at(mid, ratio) > w ? above : below) = mid;
+    }
+    at(below, ratio);
+    double r = ratio;
+    at(above, ratio);
+    // The corner itself (the largest |ratio| of its two sides; sign kept for the side it belongs to).
+    if (std::abs(ratio) > std::abs(r)) r = ratio;
+    return r;
 }
 
 }  // namespace

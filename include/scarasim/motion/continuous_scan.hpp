@@ -71,6 +71,12 @@ public:
     /// The integral of |g| over the span, split where g changes sign (so its kinks are integrated exactly).
     double integral_of_magnitude(const Quantity& g) const;
 
+    /// Adds to the grid the instants where any of `crossings` changes sign between two grid points (by
+    /// bisection): where a quantity has a corner there — e.g. a motor torque over its piecewise linear
+    /// torque-speed curve, where the motor speed passes a corner of the curve — its value at the corner is
+    /// then a grid value, seen by maximum() and above() however narrow the peak.
+    void add_crossings(const std::vector<Quantity>& crossings);
+
     /// The states of the grid, in time order (pieces one after the other; a piece starts and ends one
     /// ulp inside its breakpoints, so each has its own one-sided state there).
     const std::vector<MotionState>& grid() const { return states_; }
