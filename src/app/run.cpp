@@ -128,7 +128,7 @@ RunResult run_task(const Task& task, const RunOptions& options, std::ostream& lo
         plot.animation = AnimationTiming::of(task.simulate.duration.value_or(planned.trajectory ? planned.trajectory->duration() : 0.0),
                                              options.animate_speed);
         if (plots_on)
-            recorder.emplace(static_cast<size_t>(plan_rows), static_cast<size_t>(sim_rows), plot.animation.frames);
+            recorder.emplace(static_cast<size_t>(plan_rows), static_cast<size_t>(sim_rows), plot.animation.frames, model.has_drives());
         if (planned.trajectory) {
             result.plan = planned.report;
             plot.trajectory = &*planned.trajectory;

@@ -24,7 +24,8 @@ namespace fs = std::filesystem;
 const std::vector<std::string>& run_output_names() {
     static const std::vector<std::string> names = {"summary.json", "plan.csv",   "sim.csv",   "arm.png",
                                                    "envelope.png", "joints.png", "torques.png", "error.png",
-                                                   "phase.png",    "arm.gif",    "energy.png", "tip_speed.png"};
+                                                   "phase.png",    "arm.gif",    "energy.png", "tip_speed.png",
+                                                   "drives.png"};
     return names;
 }
 

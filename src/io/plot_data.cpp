@@ -74,6 +74,7 @@ const std::vector<typename RowDecimator<N>::Row>& RowDecimator<N>::rows() {
 
 template class RowDecimator<plan_col::count>;
 template class RowDecimator<sim_col::count>;
+template class RowDecimator<drive_col::count>;
 
 AnimationTiming AnimationTiming::of(double duration, double speed) {
     AnimationTiming a;
@@ -86,9 +87,11 @@ AnimationTiming AnimationTiming::of(double duration, double speed) {
     return a;
 }
 
-PlotRecorder::PlotRecorder(std::size_t plan_rows, std::size_t sim_rows, std::size_t frames)
+PlotRecorder::PlotRecorder(std::size_t plan_rows, std::size_t sim_rows, std::size_t frames, bool drives)
     : plan_(plan_rows, kMaxPlotRows),
       sim_(sim_rows, kMaxPlotRows),
+      drives_(drives ? plan_rows : 0, kMaxPlotRows),
+      has_drives_(drives),
       plan_rows_(plan_rows),
       sim_rows_(sim_rows),
       frame_count_(std::max<std::size_t>(frames, 2)) {}
@@ -98,6 +101,8 @@ void PlotRecorder::plan_row(const PlanRow& r) {
     if (p.solvable)
         plan_.add({p.t, rad_to_deg(p.q[0]), rad_to_deg(p.q[1]), rad_to_deg(p.qd[0]), rad_to_deg(p.qd[1]),
                    rad_to_deg(p.qdd[0]), rad_to_deg(p.qdd[1]), r.tau[0], r.tau[1], p.x.x(), p.x.y(), p.xd.norm()});
+    if (p.solvable && has_drives_)
+        drives_.add({p.t, rad_per_s_to_rpm(r.w_m[0]), rad_per_s_to_rpm(r.w_m[1]), r.tau_m[0], r.tau_m[1]});
     // The points it cannot reach, spread over the plan (a long infeasible plan has millions).
     const std::size_t stride = std::max<std::size_t>(1, plan_rows_ / kMaxMarks);
     if (!p.reachable && unreachable_seen_++ % stride == 0 && data_.unreachable.size() < 2 * kMaxMarks)
@@ -125,6 +130,7 @@ void PlotRecorder::sim_row(const SimRow& r) {
 const PlotData& PlotRecorder::data() {
     data_.plan = plan_.rows();
     data_.sim = sim_.rows();
+    if (has_drives_) data_.drives = drives_.rows();
     if (sim_seen_ > 0 && sim_seen_ < sim_rows_ && (data_.frames.empty() || data_.frames.back().first < last_t_))
         data_.frames.emplace_back(last_t_, last_q_);  // stopped early: its last row ends the frames
     return data_;

@@ -193,6 +193,7 @@ struct SegmentJudge {
             const Extremum pw = peak([j](const MotionState& s) { return std::abs(s.tau_m[j] * s.w_m[j]); });
             if (pw.found()) z.peak_power = std::max(z.peak_power, pw.value);
             z.rms_torque += scan.integral(where_solvable([j](const MotionState& s) { return s.tau_m[j] * s.tau_m[j]; }));
+            z.rms_speed += scan.integral(where_solvable([j](const MotionState& s) { return s.w_m[j] * s.w_m[j]; }));
             z.mean_power += scan.integral_of_magnitude(where_solvable([j](const MotionState& s) { return s.tau_m[j] * s.w_m[j]; }));
             const Extremum inertia = peak([this, j](const MotionState& s) { return mass_matrix(model, s.q)(j, j); });
             if (inertia.found()) max_joint_inertia[j] = std::max(max_joint_inertia[j], inertia.value);
@@ -275,6 +276,7 @@ PlanReport check_plan(const Trajectory& trajectory, const RobotModel& model) {
             const DriveParameters& d = model.drive(j);
             z.rated_torque = d.rated_torque;
             z.rms_torque = m.duration > 0.0 ? std::sqrt(z.rms_torque / m.duration) : 0.0;
+            z.rms_speed = m.duration > 0.0 ? std::sqrt(z.rms_speed / m.duration) : 0.0;
             z.mean_power = m.duration > 0.0 ? z.mean_power / m.duration : 0.0;
             z.rms_ratio = z.rms_torque / d.rated_torque;
             const double reflected = d.gear_ratio * d.gear_ratio * d.rotor_inertia;

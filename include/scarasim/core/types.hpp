@@ -16,6 +16,8 @@ constexpr double deg_to_rad(double deg) { return deg * (kPi / 180.0); }
 constexpr double rad_to_deg(double rad) { return rad * (180.0 / kPi); }
 inline Vec2 deg_to_rad(const Vec2& deg) { return deg * (kPi / 180.0); }
 inline Vec2 rad_to_deg(const Vec2& rad) { return rad * (180.0 / kPi); }
+/// Motor speed in revolutions per minute: rpm = w 60 / (2 pi), w [rad/s].
+constexpr double rad_per_s_to_rpm(double w) { return w * (60.0 / (2.0 * kPi)); }
 
 /// Wraps an angle into (-pi, pi] [rad].
 double wrap_angle(double angle);

@@ -40,6 +40,11 @@ namespace sim_col {
 enum : int { t = 1, q1, q2, qd1, qd2, qdd1, qdd2, tau1, tau2, x, y, tip_speed, e_xy, dq1, dq2, energy, count = energy };
 }
 
+/// Columns of PlotData::drives (1-based, as gnuplot's `using` counts).
+namespace drive_col {
+enum : int { t = 1, w_m1, w_m2, tau_m1, tau_m2, count = tau_m2 };
+}
+
 /// The data of a run's plots.
 struct PlotData {
     /// Planned rows (plan_col): t [s], q1, q2 [deg], qd1, qd2 [deg/s], qdd1, qdd2 [deg/s^2], tau1, tau2
@@ -50,6 +55,9 @@ struct PlotData {
     /// Simulated rows (sim_col): t, q1, q2, qd1, qd2, qdd1, qdd2, tau1, tau2, x, y, tip speed, e_xy [mm],
     /// q1 - q1_ref, q2 - q2_ref [deg], energy T + U [J].
     std::vector<std::array<double, sim_col::count>> sim;
+    /// With drives (PlotRecorder's `drives`), else empty: the plan's motor operating points (drive_col):
+    /// t [s], w_m1, w_m2 [rpm], tau_m1, tau_m2 [N m] (PlanRow::w_m, tau_m), rows as `plan` keeps them.
+    std::vector<std::array<double, drive_col::count>> drives;
     /// Frames of the animation: (t [s], q [rad]) at evenly spaced rows of the simulation.
     std::vector<std::pair<double, Vec2>> frames;
 };
@@ -70,8 +78,9 @@ public:
     static constexpr std::size_t kMaxPlotRows = 10000;
     static constexpr std::size_t kMaxMarks = 2000;
 
-    /// How many rows the plan and the simulation will have (for the decimation), and the animation's frames.
-    PlotRecorder(std::size_t plan_rows, std::size_t sim_rows, std::size_t frames = 100);
+    /// How many rows the plan and the simulation will have (for the decimation), and the animation's frames;
+    /// `drives`: the robot has drives (RobotModel::has_drives), its plan rows' motor speeds and torques kept.
+    PlotRecorder(std::size_t plan_rows, std::size_t sim_rows, std::size_t frames = 100, bool drives = false);
     void plan_row(const PlanRow& row);
     void sim_row(const SimRow& row);
     /// The data, every stream closed (call once the rows are through).
@@ -80,6 +89,8 @@ public:
 private:
     RowDecimator<plan_col::count> plan_;
     RowDecimator<sim_col::count> sim_;
+    RowDecimator<drive_col::count> drives_;
+    bool has_drives_;
     std::size_t plan_rows_, sim_rows_, frame_count_, plan_seen_ = 0, sim_seen_ = 0, unreachable_seen_ = 0;
     std::size_t next_frame_ = 0;  ///< the next frame due
     Vec2 last_q_ = Vec2::Zero();

@@ -81,6 +81,7 @@ struct DriveSizing {
     double peak_ratio_speed = 0.0;  ///< |w_m| where that ratio is largest [rad/s]
     double peak_ratio_time = 0.0;   ///< when [s]
     double peak_speed = 0.0;        ///< max |w_m| [rad/s]
+    double rms_speed = 0.0;         ///< sqrt(1/T integral of w_m^2 dt) [rad/s] (with rms_torque: drives.png's RMS point)
     double rms_torque = 0.0;        ///< sqrt(1/T integral of tau_m^2 dt) [N m]
     double rated_torque = 0.0;      ///< the drive's continuous (S1) torque [N m]
     double rms_ratio = 0.0;         ///< rms_torque / rated_torque [-]
