@@ -329,6 +329,185 @@ TEST_F(PlotScript, LastRowOfARestToRestPlanIsTheMotionsLastInstant) {
     EXPECT_GT(last.tau.norm(), 0.5 * before.tau.norm());
 }
 
+// ------------------------------------------------------------------ drives.png
+
+// The rows of a data block of a script ("$name << EOD" .. "EOD"), each split into numbers ("" for a blank line).
+std::vector<std::vector<double>> data_block(const std::string& script, const std::string& name) {
+    std::vector<std::vector<double>> out;
+    const std::string head = name + " << EOD\n";
+    const size_t begin = script.find(head);
+    if (begin == std::string::npos) return out;
+    std::istringstream in(script.substr(begin + head.size(), script.find("\nEOD\n", begin) - begin - head.size()));
+    std::string line;
+    while (std::getline(in, line)) {
+        std::istringstream fields(line);
+        std::vector<double> row;
+        double v;
+        while (fields >> v) row.push_back(v);
+        out.push_back(row);
+    }
+    return out;
+}
+
+// The 300 mm cycle with drives whose curve starts at 500 rpm and whose max_speed lies beyond the table.
+constexpr const char* kDrivesTask =
+    "name: d\nrobot:\n  preset: irb910sc-0.55\n  payload: 3.0\n  max_acceleration: [6000, 12000]\n  max_torque: [60, 25]\n"
+    "  drives:\n"
+    "    - {gear_ratio: 80, rotor_inertia: 0.39e-4, efficiency: 0.8, friction: {viscous: 2.0e-5, coulomb: 0.02},\n"
+    "       torque_speed: [[500, 3.8], [4000, 3.8], [6000, 2.0]], rated_torque: 1.27, max_speed: 6500}\n"
+    "    - {gear_ratio: 50, rotor_inertia: 0.16e-4, efficiency: 0.8, friction: {viscous: 1.0e-5, coulomb: 0.01},\n"
+    "       torque_speed: [[0, 2.23], [4000, 2.23], [6000, 1.1]], rated_torque: 0.637, max_speed: 6000}\n"
+    "start: {xy: [0.40, -0.15], elbow: righty}\n"
+    "motion:\n  - {type: line, to: [0.40, 0.15], profile: time_optimal}\n  - {type: line, to: [0.40, -0.15], profile: time_optimal}\n";
+
+TEST_F(PlotScript, DrivesPlotIsThePlansOperatingPointsTheMirroredCurveAndTheSizingRmsPoint) {
+    const Task task = task_of(kDrivesTask);
+    const RobotModel model(task.robot);
+    ASSERT_TRUE(model.has_drives());
+    const TaskPlan plan = plan_task(task, model);
+    ASSERT_TRUE(plan.trajectory);
+    ASSERT_TRUE(plan.report.drives);
+    const std::vector<PlanRow> rows = sample_plan(*plan.trajectory, model, 2000.0);
+    ASSERT_LT(rows.size(), PlotRecorder::kMaxPlotRows);  // no decimation: every row is a point
+    PlotRecorder recorder(rows.size(), 0, 10, true);
+    for (const PlanRow& r : rows) recorder.plan_row(r);
+    PlotInput input;
+    input.model = &model;
+    input.start_q = plan.start_q;
+    input.trajectory = &*plan.trajectory;
+    input.report = &plan.report;
+    input.data = &recorder.data();
+    input.title = "d";
+    const std::string script = run_plots_script(input, dir.string());
+    EXPECT_NE(script.find("drives.png"), std::string::npos);
+    EXPECT_EQ(legends_inside(script), "");
+    EXPECT_NE(script.find("set title 'motor 1 (N = 80, joint 1)' noenhanced"), std::string::npos);
+    EXPECT_NE(script.find("set title 'motor 2 (N = 50, joint 2)' noenhanced"), std::string::npos);
+    EXPECT_NE(script.find("set cblabel 't [s]'"), std::string::npos);
+    EXPECT_NE(script.find("[rpm]'"), std::string::npos);
+    EXPECT_NE(script.find("[N m]'"), std::string::npos);
+
+    // The points: one per plan row, (t, w_m [rpm], tau_m [N m]) of both motors; 1 rad/s = 60 / (2 pi) rpm.
+    const auto points = data_block(script, "$drives");
+    ASSERT_EQ(points.size(), rows.size());
+    const double rpm = 30.0 / kPi;
+    for (size_t k = 0; k < rows.size(); ++k) {
+        ASSERT_EQ(points[k].size(), 5u) << k;
+        EXPECT_NEAR(points[k][0], rows[k].sample.t, 1e-8) << k;  // written to 9 digits
+        for (int j = 0; j < 2; ++j) {
+            EXPECT_NEAR(points[k][1 + j], rows[k].w_m[j] * rpm, 1e-7 * (1.0 + std::abs(rows[k].w_m[j] * rpm))) << k;
+            EXPECT_NEAR(points[k][3 + j], rows[k].tau_m[j], 1e-8 * (1.0 + std::abs(rows[k].tau_m[j]))) << k;
+        }
+    }
+    // The curve of motor 1, upper half from -w to +w through the table's corners and its ends (the first
+    // torque from 0 rpm, the last on to max_speed), then the lower half mirrored.
+    const std::vector<std::vector<double>> upper = {{-6500, 2.0}, {-6000, 2.0}, {-4000, 3.8}, {-500, 3.8}, {0, 3.8},
+                                                    {500, 3.8},   {4000, 3.8},  {6000, 2.0},  {6500, 2.0}};
+    std::vector<std::vector<double>> expected = upper;
+    expected.push_back({});
+    for (const auto& p : upper) expected.push_back({p[0], -p[1]});
+    const auto curve = data_block(script, "$drive_curve1");
+    ASSERT_EQ(curve.size(), expected.size());
+    for (size_t k = 0; k < curve.size(); ++k) {
+        ASSERT_EQ(curve[k].size(), expected[k].size()) << k;
+        for (size_t c = 0; c < curve[k].size(); ++c) EXPECT_NEAR(curve[k][c], expected[k][c], 1e-6) << k;
+    }
+    // Motor 2's table ends at its max_speed: the curve ends there too.
+    const auto curve2 = data_block(script, "$drive_curve2");
+    ASSERT_FALSE(curve2.empty());
+    EXPECT_NEAR(curve2.front()[0], -6000.0, 1e-6);
+    EXPECT_NEAR(curve2.front()[1], 1.1, 1e-12);
+    // The region allowed: a closed ring within +-max_speed whose corners are on the curve.
+    const auto region = data_block(script, "$drive_region1");
+    ASSERT_GE(region.size(), 8u);
+    EXPECT_EQ(region.front(), region.back());
+    for (const auto& p : region) {
+        EXPECT_LE(std::abs(p[0]), 6500.0 + 1e-6);
+        EXPECT_NEAR(std::abs(p[1]), peak_torque(model.drive(0), std::abs(p[0]) / rpm), 1e-9) << p[0];
+    }
+    // The rated lines at +-rated and the speed limits at +-max_speed.
+    const auto rated = data_block(script, "$drive_rated2");
+    ASSERT_EQ(rated.size(), 5u);
+    EXPECT_EQ(rated[0][1], 0.637);
+    EXPECT_EQ(rated[4][1], -0.637);
+    const auto limits = data_block(script, "$drive_max_speed1");
+    ASSERT_EQ(limits.size(), 5u);
+    EXPECT_NEAR(limits[0][0], 6500.0, 1e-6);
+    EXPECT_NEAR(limits[3][0], -6500.0, 1e-6);
+
+    // The RMS point is check's sizing (rms_speed, rms_torque); those agree with the RMS of the rows
+    // (trapezoid rule over the samples: a different integration than check's Gauss-Legendre scan).
+    for (int j = 0; j < 2; ++j) {
+        const DriveSizing& z = (*plan.report.drives)[static_cast<size_t>(j)];
+        const auto rms = data_block(script, "$drive_rms" + std::to_string(j + 1));
+        ASSERT_EQ(rms.size(), 1u);
+        ASSERT_EQ(rms[0].size(), 2u);  // "RMS" is not a number
+        EXPECT_NEAR(rms[0][0], z.rms_speed * rpm, 1e-6 * z.rms_speed * rpm);
+        EXPECT_NEAR(rms[0][1], z.rms_torque, 1e-8 * z.rms_torque);
+        double w2 = 0.0, t2 = 0.0;
+        for (size_t k = 1; k < rows.size(); ++k) {
+            const double dt = rows[k].sample.t - rows[k - 1].sample.t;
+            w2 += 0.5 * dt * (rows[k].w_m[j] * rows[k].w_m[j] + rows[k - 1].w_m[j] * rows[k - 1].w_m[j]);
+            t2 += 0.5 * dt * (rows[k].tau_m[j] * rows[k].tau_m[j] + rows[k - 1].tau_m[j] * rows[k - 1].tau_m[j]);
+        }
+        const double T = plan.trajectory->duration();
+        EXPECT_GT(z.rms_speed, 10.0) << j;  // the motor turns
+        EXPECT_NEAR(z.rms_speed, std::sqrt(w2 / T), 2e-3 * z.rms_speed) << j;
+        EXPECT_NEAR(z.rms_torque, std::sqrt(t2 / T), 1e-2 * z.rms_torque) << j;
+    }
+
+    // The same task without drives: no drives.png, no motor data.
+    Task plain = task;
+    plain.robot.drives.reset();
+    const RobotModel plain_model(plain.robot);
+    const TaskPlan plain_plan = plan_task(plain, plain_model);
+    const std::vector<PlanRow> plain_rows = sample_plan(*plain_plan.trajectory, plain_model, 2000.0);
+    PlotRecorder plain_recorder(plain_rows.size(), 0, 10, false);
+    for (const PlanRow& r : plain_rows) plain_recorder.plan_row(r);
+    EXPECT_TRUE(plain_recorder.data().drives.empty());
+    input.model = &plain_model;
+    input.trajectory = &*plain_plan.trajectory;
+    input.report = &plain_plan.report;
+    input.data = &plain_recorder.data();
+    const std::string plain_script = run_plots_script(input, dir.string());
+    EXPECT_EQ(plain_script.find("drives.png"), std::string::npos);
+    EXPECT_EQ(plain_script.find("$drive"), std::string::npos);
+    EXPECT_NE(plain_script.find("torques.png"), std::string::npos);
+}
+
+TEST_F(PlotScript, DrivesPointsOfALongPlanAreBoundedAndKeepEveryExtreme) {
+    const Task task = task_of(kDrivesTask);
+    const RobotModel model(task.robot);
+    const TaskPlan plan = plan_task(task, model);
+    ASSERT_TRUE(plan.trajectory);
+    std::vector<PlanRow> rows;
+    sample_plan(*plan.trajectory, model, 200000.0, [&](const PlanRow& r) { rows.push_back(r); });
+    ASSERT_GT(rows.size(), 5 * PlotRecorder::kMaxPlotRows);
+    PlotRecorder recorder(rows.size(), 0, 10, true);
+    for (const PlanRow& r : rows) recorder.plan_row(r);
+    const auto& kept = recorder.data().drives;
+    EXPECT_LE(kept.size(), PlotRecorder::kMaxPlotRows + 1 + 2 * drive_col::count);
+    EXPECT_GT(kept.size(), PlotRecorder::kMaxPlotRows / 4);
+    const double rpm = 30.0 / kPi;
+    for (int j = 0; j < 2; ++j) {
+        double w_lo = 1e300, w_hi = -1e300, t_lo = 1e300, t_hi = -1e300;
+        for (const PlanRow& r : rows) {
+            w_lo = std::min(w_lo, r.w_m[j] * rpm), w_hi = std::max(w_hi, r.w_m[j] * rpm);
+            t_lo = std::min(t_lo, r.tau_m[j]), t_hi = std::max(t_hi, r.tau_m[j]);
+        }
+        double kw_lo = 1e300, kw_hi = -1e300, kt_lo = 1e300, kt_hi = -1e300;
+        for (const auto& p : kept) {
+            kw_lo = std::min(kw_lo, p[1 + j]), kw_hi = std::max(kw_hi, p[1 + j]);
+            kt_lo = std::min(kt_lo, p[3 + j]), kt_hi = std::max(kt_hi, p[3 + j]);
+        }
+        EXPECT_NEAR(kw_lo, w_lo, 1e-9 * std::abs(w_lo)) << j;
+        EXPECT_NEAR(kw_hi, w_hi, 1e-9 * std::abs(w_hi)) << j;
+        EXPECT_EQ(kt_lo, t_lo) << j;
+        EXPECT_EQ(kt_hi, t_hi) << j;
+    }
+    for (size_t k = 1; k < kept.size(); ++k) ASSERT_LT(kept[k - 1][0], kept[k][0]) << "in time order";
+}
+
 // ------------------------------------------------------------------ files of a run, arm.gif
 
 class PlotFiles : public TempFolderTest {
@@ -454,6 +633,28 @@ TEST_F(PlotFiles, ManipulabilityMapAndTrueInnerRadius) {
     EXPECT_NE(r.out.find("reach 0.15032 .. 0.55 m"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("to 0.075 m^2"), std::string::npos) << r.out;
     EXPECT_EQ(slurp(png).substr(1, 3), "PNG");
+}
+
+TEST_F(PlotFiles, DrivesPngOnlyWithDrivesAndNotUnderNoPlots) {
+    if (!have_gnuplot()) GTEST_SKIP() << "gnuplot is not on PATH";
+    const fs::path out = dir / "drives";
+    const Result r = scarasim("run " + config("drives_0.55.yaml") + " -q -o " + quote(out.string()));
+    ASSERT_EQ(r.code, 0) << r.out;
+    const std::string png = slurp(out / "drives.png");
+    ASSERT_GT(png.size(), 1000u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
+    Json summary;
+    ASSERT_TRUE(parse_json_file(out / "summary.json", summary));
+    const auto listed = summary.at("plots").at("files").get<std::vector<std::string>>();
+    EXPECT_NE(std::find(listed.begin(), listed.end(), "drives.png"), listed.end());
+    // A task without drives in the same folder: drives.png of the earlier run is gone, none is written.
+    ASSERT_EQ(scarasim("run " + config("cycle_3kg.yaml") + " -q -o " + quote(out.string())).code, 0);
+    EXPECT_FALSE(fs::exists(out / "drives.png"));
+    // --no-plots: none.
+    const fs::path off = dir / "off";
+    ASSERT_EQ(scarasim("run " + config("drives_0.55.yaml") + " --no-plots -q -o " + quote(off.string())).code, 0);
+    EXPECT_FALSE(fs::exists(off / "drives.png"));
+    EXPECT_TRUE(fs::exists(off / "plan.csv"));
 }
 
 TEST_F(PlotFiles, AnimateSpeedMustBeAPositiveNumber) {

@@ -890,11 +890,12 @@ struct Renderer {
               << ":1 with points pt 7 ps 0.45 lc palette title 'operating points (colour: t)'";
             if (sizing) {
                 const DriveSizing& z = (*sizing)[static_cast<size_t>(j)];
-                s << ", $drive_rms" << n << " using 1:2 with points pt 5 ps 2.6 lc rgb 'black' title "
+                const std::string colour = z.overheats() ? kFailure : "black";  // RMS above rated: red
+                s << ", $drive_rms" << n << " using 1:2 with points pt 5 ps 2.6 lc rgb '" << colour << "' title "
                   << gp_quote("RMS: " + format_significant(rad_per_s_to_rpm(z.rms_speed), 4) + " rpm, " +
                               format_significant(z.rms_torque, 3) + " N m = " + format_significant(100.0 * z.rms_ratio, 3) +
                               " % of rated")
-                  << ", $drive_rms" << n << " using 1:2:3 with labels left offset 1.6, 0 font ',12' tc rgb 'black' notitle";
+                  << ", $drive_rms" << n << " using 1:2:3 with labels left offset 1.6, 0 font ',12' tc rgb '" << colour << "' notitle";
             }
             s << "\n";
         }
