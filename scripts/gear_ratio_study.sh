@@ -45,22 +45,33 @@ done
 png="$dir/gear_ratio_study.png"
 payloads=$(cut -d' ' -f1 "$data" | sort -gu | tr '\n' ' ')
 ratios2=$(cut -d' ' -f3 "$data" | sort -gu | tr '\n' ' ')
+# One gnuplot data set (two blank lines between) per payload and joint 2 ratio, in N1 order.
+sets="$dir/gear_ratio_study.sets"
+: > "$sets"
+for m in $payloads; do
+    for n2 in $ratios2; do
+        awk -v m="$m" -v n="$n2" '$1 == m && $3 == n' "$data" | sort -k2,2g >> "$sets"
+        printf '\n\n' >> "$sets"
+    done
+done
 {
-    echo "set terminal pngcairo size 1500,520 enhanced font 'sans,11'"
+    echo "set terminal pngcairo size 1500,560 enhanced font 'sans,11'"
     echo "set output '$png.tmp'"
-    echo "set multiplot layout 1,$(echo $payloads | wc -w) title 'Time-optimal 300 mm cycle (two strokes, 2 x 0.1 s dwell) against the gear ratios (assumed drives of configs/drives\\_0.55.yaml)'"
-    echo "set grid; set xlabel 'joint 1 gear ratio N_1'; set ylabel 'cycle time [s]'; set key top center title 'joint 2 ratio N_2' box opaque"
-    echo "set yrange [0.4:0.75]"
+    printf '%s\n' "set multiplot layout 1,$(echo $payloads | wc -w) title \"Time-optimal 300 mm cycle (two strokes, 2 x 0.1 s dwell) against the gear ratios, assumed drives of configs/drives\\\\_0.55.yaml\\nfilled: both motors within their rated torque over the repeated cycle; open: a motor overheats\""
+    echo "set grid; set xlabel 'joint 1 gear ratio N_1'; set ylabel 'cycle time [s]'"
+    echo "set key top center title 'joint 2 ratio' box opaque"
+    echo "set yrange [0.4:0.8]"
+    i=0
     for m in $payloads; do
-        echo "set title 'payload $m kg  (filled: both motors within rated torque; open: a motor overheats)'"
+        echo "set title 'payload $m kg'"
         plot="plot"
         k=1
         for n2 in $ratios2; do
-            sel="(\$1 == $m && \$3 == $n2 ? \$4 : 1/0)"
-            plot+=" '$data' using 2:$sel with lines lw 2 lc $k title 'N_2 = $n2',"
-            plot+=" '' using 2:(\$1 == $m && \$3 == $n2 && \$5 == 1 ? \$4 : 1/0) with points pt 7 ps 1.1 lc $k notitle,"
-            plot+=" '' using 2:(\$1 == $m && \$3 == $n2 && \$5 == 0 ? \$4 : 1/0) with points pt 6 ps 1.1 lc $k notitle,"
+            plot+=" '$sets' index $i using 2:4 with lines lw 2 lc $k title 'N_2 = $n2',"
+            plot+=" '' index $i using 2:(\$5 == 1 ? \$4 : 1/0) with points pt 7 ps 1.2 lc $k notitle,"
+            plot+=" '' index $i using 2:(\$5 == 0 ? \$4 : 1/0) with points pt 6 ps 1.2 lc $k notitle,"
             k=$((k + 1))
+            i=$((i + 1))
         done
         echo "${plot%,}"
     done
