@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 
 #include "scarasim/core/error.hpp"
@@ -768,6 +769,12 @@ public:
     std::vector<unsigned> at_speed;
 
     void run();
+    /// The grid before the points towards rest were added, each interval split where a motor's curve
+    /// changes along it in the solution by more than kCurveStep of its value (u is constant on an interval,
+    /// so where the available torque falls with speed it holds the interval to its worse end: a loss of
+    /// the first order in that change); the grid itself when nothing is split.
+    std::vector<double> refined_grid() const;
+    size_t base_size() const { return base_.size(); }
 
 private:
     void backward();
@@ -794,6 +801,7 @@ private:
 
     const RobotModel& model_;
     const JointPath& path_;
+    std::vector<double> base_;  // the grid with breakpoints and prescribed speeds, before the rest halvings
     std::function<std::string(double)> describe_;
     std::function<std::string(double, double)> speed_;
     std::vector<double> pinned_;  // x prescribed at each grid point (NaN: free)
@@ -850,6 +858,7 @@ Solver::Solver(const RobotModel& model, const JointPath& path, double length, co
     }
     for (size_t i = 0; i + 1 < n; ++i)
         if (!(s[i + 1] > s[i])) throw std::invalid_argument("time-optimal profile: breakpoints closer than the grid");
+    base_ = s;
     // Next to a rest point the speed grows like sqrt(s) and friction sets in within a few microseconds:
     // the intervals there are halved ten times towards it, so that the one whose u must serve both the
     // rest point and the moving arm is short.
@@ -1151,6 +1160,33 @@ bool Solver::tighten() {
     return any;
 }
 
+std::vector<double> Solver::refined_grid() const {
+    constexpr double kCurveStep = 2.5e-4;
+    constexpr int kMostSplits = 16;
+    std::vector<double> out;
+    out.reserve(base_.size());
+    size_t at = 0;  // base_[k] = s[at]
+    auto curve_at = [&](size_t i, int j) {
+        const DriveParameters& d = *lim.drive[j].d;
+        return peak_torque(d, d.gear_ratio * right[i].dq[j] * std::sqrt(std::max(x[i], 0.0)));
+    };
+    for (size_t k = 0; k + 1 < base_.size(); ++k) {
+        size_t next = at;
+        while (s[next] < base_[k + 1]) ++next;
+        double change = 0.0;
+        for (int j = 0; j < 2; ++j) {
+            if (!lim.drive[j].d) continue;
+            const double t0 = curve_at(at, j), t1 = curve_at(next, j), top = std::max(t0, t1);
+            if (top > 0.0) change = std::max(change, std::abs(t1 - t0) / top);
+        }
+        const int pieces = std::clamp(static_cast<int>(std::ceil(change / kCurveStep)), 1, kMostSplits);
+        for (int p = 0; p < pieces; ++p) out.push_back(base_[k] + (base_[k + 1] - base_[k]) * p / pieces);
+        at = next;
+    }
+    out.push_back(base_.back());
+    return out;
+}
+
 double Solver::curve_corner_ratio(size_t i, int j, double w, double below, double above) const {
     const DriveParameters& d = *lim.drive[j].d;
     const double xi = x[i], xe = x[i + 1], ui = u[i], delta = s[i + 1] - s[i];
@@ -1187,8 +1223,18 @@ TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath&
         throw std::invalid_argument("a time-optimal profile needs a path and a grid");
     if (!(options.v0 >= 0.0) || !(options.v1 >= 0.0) || !std::isfinite(options.v0) || !std::isfinite(options.v1))
         throw std::invalid_argument("a time-optimal profile needs finite end speeds >= 0");
-    Solver solver(model, path, length, options);
-    solver.run();
+    std::unique_ptr<Solver> solved = std::make_unique<Solver>(model, path, length, options);
+    solved->run();
+    if (solved->lim.drives()) {
+        // Where a torque-speed curve changes quickly along the solution, again on a finer grid there.
+        TimeOptimalOptions finer = options;
+        finer.grid_points = solved->refined_grid();
+        if (finer.grid_points.size() > solved->base_size()) {
+            solved = std::make_unique<Solver>(model, path, length, finer);
+            solved->run();
+        }
+    }
+    Solver& solver = *solved;
     s_ = std::move(solver.s);
     x_ = std::move(solver.x);
     u_ = std::move(solver.u);
