@@ -726,6 +726,16 @@ TEST(TimeOptimalReferenceDrives, OneJointDrivenMatchesTheHandWorkedBangBang) {
         std::printf("%-20s peak %7.1f rpm: by hand %.9f s, reference %.9f s, production %.9f s\n", c.name,
                     hand.peak_speed * d2.gear_ratio / kRpm, hand.time, reference, production);
         EXPECT_NEAR(reference / hand.time, 1.0, 1e-6) << c.name;
+        std::string refined;  // the production profile on finer grids: it converges to the optimum
+        for (const int grid : {4000, 16000}) {
+            TimeOptimalOptions options;
+            options.grid = grid;
+            char text[64];
+            std::snprintf(text, sizeof text, "  grid %d: %+.4f %%", grid,
+                          100.0 * (TimeOptimalProfile(model, along, 1.0, options).duration() / hand.time - 1.0));
+            refined += text;
+        }
+        std::printf("%-20s production at the default grid %+.4f %%%s\n", c.name, 100.0 * (production / hand.time - 1.0), refined.c_str());
         EXPECT_LT(production / hand.time - 1.0, 1e-3) << c.name;
         EXPECT_GT(production / hand.time - 1.0, -1e-6) << c.name;
     }
