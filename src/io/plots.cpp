@@ -763,7 +763,11 @@ struct Renderer {
             const double ys = normalised && top > 0.0 ? 1.0 / top : 1.0, x0 = normalised ? static_cast<double>(i) : 0.0;
             s << "$phase" << i << " << EOD\n";
             for (const PhasePoint& p : phase) {
-                const int code = p.binding.kind == LimitKind::torque ? 1 : p.binding.kind == LimitKind::velocity ? 2 : 3;
+                // Torque (joint or motor) 1, speed (joint or motor) 2, acceleration 3.
+                const LimitKind k = p.binding.kind;
+                const int code = k == LimitKind::torque || k == LimitKind::motor_torque   ? 1
+                                 : k == LimitKind::velocity || k == LimitKind::motor_speed ? 2
+                                                                                           : 3;
                 s << Num{x0 + xs * p.s} << ' ' << Num{ys * p.sd} << ' ' << Num{ys * finite(p.sd_velocity)} << ' '
                   << Num{ys * finite(p.sd_dynamic)} << ' ' << Num{ys * p.sd_controllable} << ' ' << code << '\n';
             }
@@ -779,7 +783,7 @@ struct Renderer {
         auto curves = [&](size_t i, bool legend) {
             const std::string d = "$phase" + std::to_string(i);
             auto title = [&](const char* t) { return legend ? std::string("title '") + t + "'" : std::string("notitle"); };
-            s << d << " using 1:3 with lines lw 1.5 dt 2 lc rgb '" << kRightyLine << "' " << title("joint-velocity limit curve") << ", "
+            s << d << " using 1:3 with lines lw 1.5 dt 2 lc rgb '" << kRightyLine << "' " << title("speed limit curve (joints, motors)") << ", "
               << d << " using 1:4 with lines lw 1.5 dt 4 lc rgb '" << kJoint1 << "' " << title("torque and acceleration limit curve") << ", "
               << d << " using 1:5 with lines lw 1 lc rgb '#888888' " << title("controllable (can still stop)") << ", "
               << d << " using 1:2:6 with lines lw 3 lc palette notitle";
