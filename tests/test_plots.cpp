@@ -25,6 +25,18 @@
 namespace scarasim {
 namespace {
 
+// The plots' input for a planned task and the rows recorded of it.
+PlotInput plot_input(const RobotModel& model, const TaskPlan& plan, PlotRecorder& recorder, const std::string& title) {
+    PlotInput input;
+    input.model = &model;
+    input.start_q = plan.start_q;
+    input.trajectory = &*plan.trajectory;
+    input.report = &plan.report;
+    input.data = &recorder.data();
+    input.title = title;
+    return input;
+}
+
 using namespace scarasim::test;
 constexpr double kDeg = kPi / 180.0;
 
@@ -228,13 +240,7 @@ TEST_F(PlotScript, EnvelopeIsPolygonsAndEveryLegendIsOutsideTheData) {
     const std::vector<PlanRow> rows = sample_plan(*plan.trajectory, model, 200.0);
     PlotRecorder recorder(rows.size(), 0, 10);
     for (const PlanRow& r : rows) recorder.plan_row(r);
-    PlotInput input;
-    input.model = &model;
-    input.start_q = plan.start_q;
-    input.trajectory = &*plan.trajectory;
-    input.report = &plan.report;
-    input.data = &recorder.data();
-    input.title = "t";
+    PlotInput input = plot_input(model, plan, recorder, "t");
     input.velocity_ellipses = true;
     const std::string script = run_plots_script(input, dir.string());
     EXPECT_EQ(script.find("with image"), std::string::npos) << "a raster";
@@ -282,13 +288,7 @@ TEST_F(PlotScript, InfeasiblePlanIsShownUpToWhereItFails) {
     const std::vector<PlanRow> rows = sample_plan(*plan.trajectory, model, 500.0);
     PlotRecorder recorder(rows.size(), 0, 10);
     for (const PlanRow& r : rows) recorder.plan_row(r);
-    PlotInput input;
-    input.model = &model;
-    input.start_q = plan.start_q;
-    input.trajectory = &*plan.trajectory;
-    input.report = &plan.report;
-    input.data = &recorder.data();
-    input.title = "u";
+    PlotInput input = plot_input(model, plan, recorder, "u");
     const std::string script = run_plots_script(input, dir.string());
     double first = 1e9;
     for (const Violation& v : plan.report.violations) first = std::min(first, v.time);
@@ -371,13 +371,7 @@ TEST_F(PlotScript, DrivesPlotIsThePlansOperatingPointsTheMirroredCurveAndTheSizi
     ASSERT_LT(rows.size(), PlotRecorder::kMaxPlotRows);  // no decimation: every row is a point
     PlotRecorder recorder(rows.size(), 0, 10, true);
     for (const PlanRow& r : rows) recorder.plan_row(r);
-    PlotInput input;
-    input.model = &model;
-    input.start_q = plan.start_q;
-    input.trajectory = &*plan.trajectory;
-    input.report = &plan.report;
-    input.data = &recorder.data();
-    input.title = "d";
+    PlotInput input = plot_input(model, plan, recorder, "d");
     const std::string script = run_plots_script(input, dir.string());
     EXPECT_NE(script.find("drives.png"), std::string::npos);
     EXPECT_EQ(legends_inside(script), "");
