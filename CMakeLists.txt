@@ -13,7 +13,7 @@ option(SCARASIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SCARASIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(SCARASIM_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only): the library with -fsanitize=fuzzer-no-link,address,undefined" OFF)
 option(SCARASIM_PYTHON "Build the Python module (pybind11) when pybind11, Python 3's headers and NumPy are found" ON)
-option(SCARASIM_STATIC_DEPS "Link SUNDIALS, yaml-cpp, inih, Boost and the C++ runtime statically where their archives exist, into a non-PIE executable (start-up: 4.5 -> 3.0 ms a run)" ON)
+option(SCARASIM_STATIC_DEPS "Link SUNDIALS, yaml-cpp, inih, Boost, the C++ runtime and glibc statically where their archives exist, into a static executable (README \"Performance\")" ON)
 
 # Sanitizer and fuzzing instrumentation must reach every translation unit alike; warnings are per target
 # (scarasim_warnings below).
@@ -207,10 +207,21 @@ target_link_libraries(scarasim_cli PUBLIC scarasim_app PRIVATE CLI11::CLI11 scar
 
 add_executable(scarasim src/cli/main.cpp)
 target_link_libraries(scarasim PRIVATE scarasim_cli scarasim_warnings)
-# Start-up is paid by every run of a sweep: a position-dependent executable with libstdc++ and libgcc
-# linked in has no symbols to look up and no relocations to apply when it is loaded.
+# Start-up is paid by every run of a sweep (README "Performance"): a static executable (glibc,
+# libstdc++ and libgcc linked in) maps no shared library and has nothing for a loader to do. GCC links a
+# static program with crtbeginT.o, which registers the .eh_frame section with the unwinder, and the
+# first exception then sorts every unwind entry of the program (2.5 ms here: --version and every error
+# throw one); cmake/static-eh.specs takes crtbegin.o instead and --eh-frame-hdr gives the unwinder its
+# sorted table, as in a dynamic program. cmake/StaticExecutable.cmake checks at configure time that such
+# a program catches its exceptions and runs a thread; otherwise a non-PIE executable with libstdc++ and
+# libgcc linked in (no symbols to look up, no relocations to apply).
 if(SCARASIM_STATIC_DEPS AND NOT SCARASIM_SANITIZE AND NOT SCARASIM_FUZZ)
-  target_link_options(scarasim PRIVATE -no-pie -static-libstdc++ -static-libgcc)
+  include(cmake/StaticExecutable.cmake)
+  if(SCARASIM_STATIC_EXECUTABLE)
+    target_link_options(scarasim PRIVATE ${SCARASIM_STATIC_EXECUTABLE_OPTIONS})
+  else()
+    target_link_options(scarasim PRIVATE -no-pie -static-libstdc++ -static-libgcc)
+  endif()
 endif()
 
 # ---------------------------------------------------------------- install: cmake --install BUILD [--prefix P]
