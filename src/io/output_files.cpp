@@ -30,6 +30,12 @@ namespace scarasim {
 namespace {
 
 constexpr size_t kBlock = 1 << 16;  // [bytes] written at once: fewer stream calls and system calls
+// A CSV's blocks: each new page of a buffer costs a page fault (~10 us here) and each write() ~4 us,
+// so a short file goes out in 16 KB blocks (the 10 s free swing, 220 KB: 14 writes, 4 pages touched)
+// and a long or unknown one in 64 KB blocks (4.4 MB: 68 writes instead of 270).
+constexpr size_t kShortCsvBlock = 1 << 14;
+constexpr size_t kShortCsvBytes = 1 << 20;  // [bytes] expected, at most: a short file
+constexpr size_t kAverageCell = 16;         // [bytes] a number and its comma, about (e.g. "0.14173514727805672,")
 
 std::string quote_path(const std::string& path) { return "'" + path + "'"; }
 
@@ -143,14 +149,14 @@ std::optional<long> temporary_owner(const std::string& file_name, const std::str
     return std::stol(middle.substr(0, dot));
 }
 
-AtomicFile::Buffer::Buffer(AtomicFile& file) : file_(file), space_(kBlock) {
-    setp(space_.data(), space_.data() + space_.size());
+AtomicFile::Buffer::Buffer(AtomicFile& file) : file_(file), space_(new char[kBlock]) {
+    setp(space_.get(), space_.get() + kBlock);
 }
 
 bool AtomicFile::Buffer::drain() {
     const size_t n = static_cast<size_t>(pptr() - pbase());
-    setp(space_.data(), space_.data() + space_.size());
-    return n == 0 || file_.write_all(space_.data(), n);
+    setp(space_.get(), space_.get() + kBlock);
+    return n == 0 || file_.write_all(space_.get(), n);
 }
 
 AtomicFile::Buffer::int_type AtomicFile::Buffer::overflow(int_type c) {
@@ -273,13 +279,13 @@ void AtomicFile::publish(const std::string& finished, const std::string& path) {
     if (in < 0) throw OutputError("cannot read " + quote_path(finished) + ": " + describe_write_error(errno));
     try {
         AtomicFile out(path);
-        std::vector<char> block(kBlock);
+        const std::unique_ptr<char[]> block(new char[kBlock]);
         for (;;) {
-            const ssize_t n = ::read(in, block.data(), block.size());
+            const ssize_t n = ::read(in, block.get(), kBlock);
             if (n < 0 && errno == EINTR) continue;
             if (n < 0) throw OutputError("cannot read " + quote_path(finished) + ": " + describe_write_error(errno));
             if (n == 0) break;
-            out.write(block.data(), static_cast<size_t>(n));
+            out.write(block.get(), static_cast<size_t>(n));
         }
         out.commit();
     } catch (...) {
@@ -292,23 +298,20 @@ void AtomicFile::publish(const std::string& finished, const std::string& path) {
 
 namespace {
 
-// Appends rows of `columns` doubles in CSV: shortest round-trip form, NaN as an empty cell.
-// Each number is formatted straight into the string's own space (at most 24 characters and a comma a
-// cell: "-2.2250738585072014e-308"), which is then cut to what was written.
-void format_rows(const double* values, size_t rows, size_t columns, std::string& out) {
-    constexpr size_t kCell = 25;
-    for (size_t r = 0; r < rows; ++r, values += columns) {
-        const size_t start = out.size();
-        out.resize(start + columns * kCell + 1);
-        char* p = out.data() + start;
-        for (size_t i = 0; i < columns; ++i) {
-            if (i) *p++ = ',';
-            if (std::isnan(values[i])) continue;  // an empty cell: not computed
-            p = std::to_chars(p, p + (kCell - 1), values[i]).ptr;
-        }
-        *p++ = '\n';
-        out.resize(static_cast<size_t>(p - out.data()));
+// One row of `columns` doubles in CSV at `p`: shortest round-trip form, NaN as an empty cell, then a
+// newline; returns the end of what was written. It needs at most row_room(columns) bytes (24 characters
+// and a comma a cell: "-2.2250738585072014e-308"). The callers' buffers are not zero-filled.
+constexpr size_t kCell = 25;
+constexpr size_t row_room(size_t columns) { return columns * kCell + 1; }
+
+char* format_row(const double* values, size_t columns, char* p) {
+    for (size_t i = 0; i < columns; ++i) {
+        if (i) *p++ = ',';
+        if (std::isnan(values[i])) continue;  // an empty cell: not computed
+        p = std::to_chars(p, p + (kCell - 1), values[i]).ptr;
     }
+    *p++ = '\n';
+    return p;
 }
 
 constexpr size_t kChunkRows = 4096;  // rows handed to the writing thread at once
@@ -343,8 +346,7 @@ struct CsvWriter::Pipeline {
     }
 
     void run() {
-        std::string text;
-        text.reserve(kChunkRows * columns * 24);
+        const std::unique_ptr<char[]> text(new char[kChunkRows * row_room(columns)]);
         for (;;) {
             std::vector<double> chunk;
             {
@@ -357,9 +359,9 @@ struct CsvWriter::Pipeline {
             changed.notify_all();  // room in the queue
             if (!failure) {
                 try {
-                    text.clear();
-                    format_rows(chunk.data(), chunk.size() / columns, columns, text);
-                    file.write(text.data(), text.size());
+                    char* end = text.get();
+                    for (size_t r = 0; r < chunk.size(); r += columns) end = format_row(chunk.data() + r, columns, end);
+                    file.write(text.get(), static_cast<size_t>(end - text.get()));
                 } catch (...) {
                     std::lock_guard<std::mutex> lock(mutex);
                     failure = std::current_exception();
@@ -407,10 +409,14 @@ struct CsvWriter::Pipeline {
 };
 
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& columns, size_t expected_rows)
-    : file_(path), columns_(columns.size()) {
-    pending_.reserve(kBlock + 4096);
-    for (size_t i = 0; i < columns.size(); ++i) (pending_ += i ? "," : "") += columns[i];
-    pending_ += '\n';
+    : file_(path), columns_(columns.size()),
+      block_(expected_rows > 0 && expected_rows * columns.size() * kAverageCell <= kShortCsvBytes ? kShortCsvBlock : kBlock),
+      pending_capacity_(block_ + row_room(columns.size())) {
+    pending_.reset(new char[pending_capacity_]);
+    std::string header;
+    for (size_t i = 0; i < columns.size(); ++i) (header += i ? "," : "") += columns[i];
+    header += '\n';
+    append(header.data(), header.size());
     if (expected_rows > kPipelinedRows && columns_ > 0) {
         flush();  // the header, before the thread writes
         pipeline_ = std::make_unique<Pipeline>(file_, columns_);
@@ -419,6 +425,16 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& co
 
 CsvWriter::~CsvWriter() = default;
 
+void CsvWriter::append(const char* text, size_t size) {
+    if (size > pending_capacity_ - pending_size_) flush();
+    if (size > pending_capacity_) {
+        file_.write(text, size);
+        return;
+    }
+    std::memcpy(pending_.get() + pending_size_, text, size);
+    pending_size_ += size;
+}
+
 void CsvWriter::row(const double* values, size_t count) {
     if (count != columns_) throw std::logic_error("CSV row has the wrong number of values");
     if (pipeline_) {
@@ -426,13 +442,15 @@ void CsvWriter::row(const double* values, size_t count) {
         if (pipeline_->filling.size() >= kChunkRows * columns_) pipeline_->hand_over();
         return;
     }
-    format_rows(values, 1, columns_, pending_);
-    if (pending_.size() >= kBlock) flush();
+    if (pending_capacity_ - pending_size_ < row_room(columns_)) flush();  // (after a header longer than a block)
+    char* end = format_row(values, columns_, pending_.get() + pending_size_);
+    pending_size_ = static_cast<size_t>(end - pending_.get());
+    if (pending_size_ >= block_) flush();
 }
 
 void CsvWriter::flush() {
-    file_.write(pending_.data(), pending_.size());  // throws at once when the disk is full
-    pending_.clear();
+    file_.write(pending_.get(), pending_size_);  // throws at once when the disk is full
+    pending_size_ = 0;
 }
 
 void CsvWriter::commit() {

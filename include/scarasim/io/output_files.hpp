@@ -74,7 +74,7 @@ private:
         int sync() override;
     private:
         AtomicFile& file_;
-        std::vector<char> space_;
+        std::unique_ptr<char[]> space_;  ///< not zero-filled: a page is touched only when written
     };
     bool write_all(const char* data, size_t size);
     [[noreturn]] void fail(int errnum) const;
@@ -113,7 +113,12 @@ private:
     void flush();
     AtomicFile file_;
     size_t columns_;
-    std::string pending_;  ///< rows not yet handed to the file, in blocks of ~64 KB
+    void append(const char* text, size_t size);
+    size_t block_;  ///< [bytes] handed to the file at once: 16 KB for a short file, else 64 KB
+    /// Rows not yet handed to the file: room for a block and one more row, not zero-filled, so that
+    /// only the pages written to are touched (a new page costs ~10 us here).
+    std::unique_ptr<char[]> pending_;
+    size_t pending_size_ = 0, pending_capacity_ = 0;
     std::unique_ptr<Pipeline> pipeline_;
 };
 
