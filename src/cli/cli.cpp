@@ -369,12 +369,13 @@ void refuse_leftovers(const CLI::App& command) {
 }
 
 // An option's value that starts with '-' is an option given where a value belongs (`run t.yaml -o -q`
-// must not make a folder "-q"); `dash_is_stdout`: "-" alone is standard output there.
-void require_value(const CLI::App& command, const std::string& option, const std::string& value, bool dash_is_stdout = false) {
-    if (command.count(option) == 0) return;
-    if (value.empty()) throw usage(command.get_name() + ": " + option + " needs a value, got an empty one");
+// must not make a folder "-q"); `dash_is_stdout`: "-" alone is standard output there. A command that
+// was not built (another one was asked for) has no values.
+void require_value(const CLI::App* command, const std::string& option, const std::string& value, bool dash_is_stdout = false) {
+    if (command == nullptr || command->count(option) == 0) return;
+    if (value.empty()) throw usage(command->get_name() + ": " + option + " needs a value, got an empty one");
     if (value[0] == '-' && !(dash_is_stdout && value == "-"))
-        throw usage(command.get_name() + ": " + option + " needs a value, got '" + value +
+        throw usage(command->get_name() + ": " + option + " needs a value, got '" + value +
                     "' (an option?); a file or folder whose name starts with '-' can be written ./" + value);
 }
 
@@ -397,6 +398,19 @@ std::string parse_error_message(const CLI::ParseError& e, const std::vector<std:
 }  // namespace
 
 int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& err) {
+    std::vector<std::string> args(argv + 1, argv + argc);
+    if (!args.empty() && args[0] == "help") {  // `scarasim help [COMMAND]` is `scarasim [COMMAND] --help`
+        args.erase(args.begin());
+        args.resize(std::min<size_t>(args.size(), 1));
+        args.push_back("--help");
+    }
+    // Only the command that is asked for is built (CLI11 takes ~10 us and heap an option: 0.6 ms for
+    // all ten commands, paid by every run of a sweep); without one (--help, --version, an unknown
+    // command or option) all are. Parsing is the same either way: once a command is found, CLI11 looks
+    // for no other (require_subcommand(1)), so the others play no part in its arguments or messages.
+    const bool one_command = !args.empty() && std::find(kCommands.begin(), kCommands.end(), args[0]) != kCommands.end();
+    auto wanted = [&](const char* name) { return !one_command || args[0] == name; };
+
     CLI::App app{"scarasim: simulator of the planar two-link arm of the ABB IRB 910SC SCARA", "scarasim"};
     app.set_version_flag("--version", std::string("scarasim ") + kVersion);
     app.require_subcommand(1);
@@ -406,202 +420,226 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
     RobotChoice fk_robot;
     std::vector<std::string> fk_args;
     bool fk_radians = false, fk_json = false;
-    auto* fk = app.add_subcommand("fk", "forward kinematics: tip and elbow position of joint angles");
-    fk->add_option("Q1 Q2", fk_args, "joint angles (deg unless --rad; |q| <= 1e6 deg)")->expected(2)->required();
-    fk->add_flag("--rad", fk_radians, "angles are in radians");
-    fk->add_flag("--json", fk_json, "write one JSON object (SI units, rad)");
-    fk_robot.add_to(*fk);
-    fk->callback([&] {
-        action = [&] { return command_fk(fk_robot, fk_angles(fk_args, fk_radians), fk_radians, fk_json, out); };
-    });
+    CLI::App* fk = nullptr;
+    if (wanted("fk")) {
+        fk = app.add_subcommand("fk", "forward kinematics: tip and elbow position of joint angles");
+        fk->add_option("Q1 Q2", fk_args, "joint angles (deg unless --rad; |q| <= 1e6 deg)")->expected(2)->required();
+        fk->add_flag("--rad", fk_radians, "angles are in radians");
+        fk->add_flag("--json", fk_json, "write one JSON object (SI units, rad)");
+        fk_robot.add_to(*fk);
+        fk->callback([&] {
+            action = [&] { return command_fk(fk_robot, fk_angles(fk_args, fk_radians), fk_radians, fk_json, out); };
+        });
+    }
 
     RobotChoice ik_robot;
     std::vector<std::string> ik_args;
     IkRequest ik_request;
-    auto* ik = app.add_subcommand("ik", "inverse kinematics: joint angles of a tip position (closed form, both elbows, or numerical)");
-    ik->add_option("X Y", ik_args, "tip position [m]")->expected(2)->required();
-    ik->add_option("--elbow", ik_request.elbow, "righty (theta2 >= 0), lefty (theta2 <= 0) or both (closed form)")
-        ->check(CLI::IsMember({"righty", "lefty", "both"}));
-    ik->add_option("--method", ik_request.method, "closed (the closed form, default) or numerical (damped least squares)")
-        ->check(CLI::IsMember({"closed", "numerical"}));
-    ik->add_option("--from", ik_request.from, "numerical: start pose Q1 Q2 (deg unless --rad; default the middle of the joint limits)")
-        ->expected(2);
-    ik->add_flag("--rad", ik_request.radians, "--from is in radians");
-    ik->add_flag("--trace", ik_request.trace, "numerical: print every iteration (q, tip error, step, damping)");
-    ik->add_flag("--json", ik_request.json, "write one JSON object (SI units, rad)");
-    ik_robot.add_to(*ik);
-    ik->callback([&] {
-        action = [&] {
-            const bool numerical = ik_request.method == "numerical";
-            if (!numerical && (ik->count("--from") || ik_request.trace || ik_request.radians))
-                throw usage("ik: --from, --trace and --rad belong to --method numerical");
-            if (numerical && ik->count("--elbow"))
-                throw usage("ik: --elbow belongs to the closed form; --method numerical finds the solution its start leads to");
-            std::optional<Vec2> from;
-            if (ik->count("--from")) from = joint_angles(ik_request.from, ik_request.radians, "ik --from");
-            return command_ik(ik_robot, ik_point(ik_args), ik_request, from, out);
-        };
-    });
+    CLI::App* ik = nullptr;
+    if (wanted("ik")) {
+        ik = app.add_subcommand("ik", "inverse kinematics: joint angles of a tip position (closed form, both elbows, or numerical)");
+        ik->add_option("X Y", ik_args, "tip position [m]")->expected(2)->required();
+        ik->add_option("--elbow", ik_request.elbow, "righty (theta2 >= 0), lefty (theta2 <= 0) or both (closed form)")
+            ->check(CLI::IsMember({"righty", "lefty", "both"}));
+        ik->add_option("--method", ik_request.method, "closed (the closed form, default) or numerical (damped least squares)")
+            ->check(CLI::IsMember({"closed", "numerical"}));
+        ik->add_option("--from", ik_request.from, "numerical: start pose Q1 Q2 (deg unless --rad; default the middle of the joint limits)")
+            ->expected(2);
+        ik->add_flag("--rad", ik_request.radians, "--from is in radians");
+        ik->add_flag("--trace", ik_request.trace, "numerical: print every iteration (q, tip error, step, damping)");
+        ik->add_flag("--json", ik_request.json, "write one JSON object (SI units, rad)");
+        ik_robot.add_to(*ik);
+        ik->callback([&] {
+            action = [&] {
+                const bool numerical = ik_request.method == "numerical";
+                if (!numerical && (ik->count("--from") || ik_request.trace || ik_request.radians))
+                    throw usage("ik: --from, --trace and --rad belong to --method numerical");
+                if (numerical && ik->count("--elbow"))
+                    throw usage("ik: --elbow belongs to the closed form; --method numerical finds the solution its start leads to");
+                std::optional<Vec2> from;
+                if (ik->count("--from")) from = joint_angles(ik_request.from, ik_request.radians, "ik --from");
+                return command_ik(ik_robot, ik_point(ik_args), ik_request, from, out);
+            };
+        });
+    }
 
     RobotChoice jac_robot;
     std::vector<std::string> jac_args;
     bool jac_radians = false, jac_json = false;
-    auto* jac = app.add_subcommand("jacobian", "the tip Jacobian at joint angles: det, manipulability, singular values, inverse");
-    jac->add_option("Q1 Q2", jac_args, "joint angles (deg unless --rad)")->expected(2)->required();
-    jac->add_flag("--rad", jac_radians, "angles are in radians");
-    jac->add_flag("--json", jac_json, "write one JSON object (SI units, rad)");
-    jac_robot.add_to(*jac);
-    jac->callback([&] {
-        action = [&] {
-            return command_jacobian(jac_robot, joint_angles(jac_args, jac_radians, "jacobian"), jac_radians, jac_json, out);
-        };
-    });
+    CLI::App* jac = nullptr;
+    if (wanted("jacobian")) {
+        jac = app.add_subcommand("jacobian", "the tip Jacobian at joint angles: det, manipulability, singular values, inverse");
+        jac->add_option("Q1 Q2", jac_args, "joint angles (deg unless --rad)")->expected(2)->required();
+        jac->add_flag("--rad", jac_radians, "angles are in radians");
+        jac->add_flag("--json", jac_json, "write one JSON object (SI units, rad)");
+        jac_robot.add_to(*jac);
+        jac->callback([&] {
+            action = [&] {
+                return command_jacobian(jac_robot, joint_angles(jac_args, jac_radians, "jacobian"), jac_radians, jac_json, out);
+            };
+        });
+    }
 
     RobotChoice dyn_robot;
     std::vector<std::string> dyn_args, dyn_tau;
     bool dyn_radians = false, dyn_json = false;
-    auto* dyn = app.add_subcommand("dynamics", "M(q), b(q, qd), g(q), friction, energies; inverse or forward dynamics at a state");
-    dyn->add_option("Q1 Q2 [QD1 QD2 [QDD1 QDD2]]", dyn_args, "joint angles [deg], rates [deg/s], accelerations [deg/s^2] (rad with --rad)")
-        ->expected(2, 6)
-        ->type_name("NUMBER")
-        ->required();
-    dyn->add_option("--tau", dyn_tau, "joint torques T1 T2 [N m]: print the forward dynamics qdd")->expected(2)->type_name("NUMBER");
-    dyn->add_flag("--rad", dyn_radians, "angles in rad, rates in rad/s, rad/s^2");
-    dyn->add_flag("--json", dyn_json, "write one JSON object (SI units, rad)");
-    dyn_robot.add_to(*dyn);
-    dyn->callback([&] {
-        action = [&] {
-            const std::vector<double> state = dynamics_state(dyn_args, dyn_radians);
-            std::optional<Vec2> tau;
-            if (dyn->count("--tau")) {
-                if (state.size() == 6)
-                    throw usage("dynamics: give QDD1 QDD2 (inverse dynamics: tau) or --tau T1 T2 (forward dynamics: qdd), not both");
-                tau = joint_torques(dyn_tau);
-            }
-            return command_dynamics(dyn_robot, state, tau, dyn_radians, dyn_json, out);
-        };
-    });
+    CLI::App* dyn = nullptr;
+    if (wanted("dynamics")) {
+        dyn = app.add_subcommand("dynamics", "M(q), b(q, qd), g(q), friction, energies; inverse or forward dynamics at a state");
+        dyn->add_option("Q1 Q2 [QD1 QD2 [QDD1 QDD2]]", dyn_args, "joint angles [deg], rates [deg/s], accelerations [deg/s^2] (rad with --rad)")
+            ->expected(2, 6)
+            ->type_name("NUMBER")
+            ->required();
+        dyn->add_option("--tau", dyn_tau, "joint torques T1 T2 [N m]: print the forward dynamics qdd")->expected(2)->type_name("NUMBER");
+        dyn->add_flag("--rad", dyn_radians, "angles in rad, rates in rad/s, rad/s^2");
+        dyn->add_flag("--json", dyn_json, "write one JSON object (SI units, rad)");
+        dyn_robot.add_to(*dyn);
+        dyn->callback([&] {
+            action = [&] {
+                const std::vector<double> state = dynamics_state(dyn_args, dyn_radians);
+                std::optional<Vec2> tau;
+                if (dyn->count("--tau")) {
+                    if (state.size() == 6)
+                        throw usage("dynamics: give QDD1 QDD2 (inverse dynamics: tau) or --tau T1 T2 (forward dynamics: qdd), not both");
+                    tau = joint_torques(dyn_tau);
+                }
+                return command_dynamics(dyn_robot, state, tau, dyn_radians, dyn_json, out);
+            };
+        });
+    }
 
     std::string run_file;
     RunOptions run_options;
     bool run_no_plots = false;
-    auto* run = app.add_subcommand("run", "plan, simulate and write CSV, summary.json and plots of a task");
-    run->add_option("TASK", run_file, "task file (.yaml, .yml or .ini)")->required();
-    run->add_option("-o,--output", run_options.output_dir, "output folder (default: output.dir, else out/<task name>)");
-    run->add_flag("--no-plots", run_no_plots, "write no PNGs");
-    run->add_flag("--animate", run_options.animate, "also write arm.gif, an animation of the arm in real time");
     std::string animate_speed;
-    run->add_option("--animate-speed", animate_speed,
-                    "arm.gif plays at this many times real time (> 0, at most 1000; implies --animate)");
-    run->add_flag("--velocity-ellipses", run_options.velocity_ellipses,
-                  "arm.png also draws the tip velocity ellipses J diag(qd_max) u, |u| = 1, at the poses it shows");
-    run->add_flag("-q,--quiet", run_options.quiet, "print nothing but errors");
-    run->callback([&] {
-        action = [&] {
-            run_options.plots = !run_no_plots;
-            if (run->count("--animate-speed")) {
-                run_options.animate_speed =
-                    strict_number("run --animate-speed", animate_speed, "a speed factor (a decimal number > 0, at most 1000)");
-                if (!(run_options.animate_speed > 0.0) || run_options.animate_speed > 1000.0)
-                    throw usage("run --animate-speed: '" + animate_speed +
-                                "' is not a speed factor; expected a decimal number > 0, at most 1000");
-                run_options.animate = true;
-            }
-            return command_run(run_file, run_options, out, err);
-        };
-    });
+    CLI::App* run = nullptr;
+    if (wanted("run")) {
+        run = app.add_subcommand("run", "plan, simulate and write CSV, summary.json and plots of a task");
+        run->add_option("TASK", run_file, "task file (.yaml, .yml or .ini)")->required();
+        run->add_option("-o,--output", run_options.output_dir, "output folder (default: output.dir, else out/<task name>)");
+        run->add_flag("--no-plots", run_no_plots, "write no PNGs");
+        run->add_flag("--animate", run_options.animate, "also write arm.gif, an animation of the arm in real time");
+        run->add_option("--animate-speed", animate_speed,
+                        "arm.gif plays at this many times real time (> 0, at most 1000; implies --animate)");
+        run->add_flag("--velocity-ellipses", run_options.velocity_ellipses,
+                      "arm.png also draws the tip velocity ellipses J diag(qd_max) u, |u| = 1, at the poses it shows");
+        run->add_flag("-q,--quiet", run_options.quiet, "print nothing but errors");
+        run->callback([&] {
+            action = [&] {
+                run_options.plots = !run_no_plots;
+                if (run->count("--animate-speed")) {
+                    run_options.animate_speed =
+                        strict_number("run --animate-speed", animate_speed, "a speed factor (a decimal number > 0, at most 1000)");
+                    if (!(run_options.animate_speed > 0.0) || run_options.animate_speed > 1000.0)
+                        throw usage("run --animate-speed: '" + animate_speed +
+                                    "' is not a speed factor; expected a decimal number > 0, at most 1000");
+                    run_options.animate = true;
+                }
+                return command_run(run_file, run_options, out, err);
+            };
+        });
+    }
 
     std::string check_file;
     bool check_json = false;
-    auto* check = app.add_subcommand("check", "validate and plan a task, print the feasibility report; no simulation");
-    check->add_option("TASK", check_file, "task file")->required();
-    check->add_flag("--json", check_json, "write the report as one JSON object (SI units, rad)");
-    check->callback([&] { action = [&] { return command_check(check_file, check_json, out, err); }; });
+    CLI::App* check = nullptr;
+    if (wanted("check")) {
+        check = app.add_subcommand("check", "validate and plan a task, print the feasibility report; no simulation");
+        check->add_option("TASK", check_file, "task file")->required();
+        check->add_flag("--json", check_json, "write the report as one JSON object (SI units, rad)");
+        check->callback([&] { action = [&] { return command_check(check_file, check_json, out, err); }; });
+    }
 
     RobotChoice env_robot;
     std::string env_png, env_csv;
     bool env_json = false, env_manipulability = false;
-    auto* envelope = app.add_subcommand("envelope", "the work envelope: reachable area per elbow, plot and boundary CSV");
-    env_robot.add_to(*envelope);
-    envelope->add_option("-o,--output", env_png, "PNG file (default envelope.png, or manipulability.png with --manipulability)");
-    envelope->add_option("--csv", env_csv, "CSV of the boundary curves: elbow,edge,q1,q2,x,y");
-    envelope->add_flag("--json", env_json, "write the report as one JSON object (no PNG unless -o)");
-    envelope->add_flag("--manipulability", env_manipulability,
-                       "the PNG shows |det J| over the reachable area, per elbow (default manipulability.png)");
-    envelope->callback([&] {
-        action = [&] {
-            if (env_png.empty() && (env_manipulability || (env_csv.empty() && !env_json)))
-                env_png = env_manipulability ? "manipulability.png" : "envelope.png";
-            return command_envelope(env_robot, env_png, env_csv, env_manipulability, env_json, out);
-        };
-    });
+    CLI::App* envelope = nullptr;
+    if (wanted("envelope")) {
+        envelope = app.add_subcommand("envelope", "the work envelope: reachable area per elbow, plot and boundary CSV");
+        env_robot.add_to(*envelope);
+        envelope->add_option("-o,--output", env_png, "PNG file (default envelope.png, or manipulability.png with --manipulability)");
+        envelope->add_option("--csv", env_csv, "CSV of the boundary curves: elbow,edge,q1,q2,x,y");
+        envelope->add_flag("--json", env_json, "write the report as one JSON object (no PNG unless -o)");
+        envelope->add_flag("--manipulability", env_manipulability,
+                           "the PNG shows |det J| over the reachable area, per elbow (default manipulability.png)");
+        envelope->callback([&] {
+            action = [&] {
+                if (env_png.empty() && (env_manipulability || (env_csv.empty() && !env_json)))
+                    env_png = env_manipulability ? "manipulability.png" : "envelope.png";
+                return command_envelope(env_robot, env_png, env_csv, env_manipulability, env_json, out);
+            };
+        });
+    }
 
     std::vector<std::string> batch_files;
     BatchOptions batch_options;
     std::string shard;
     bool batch_plots = false;
     std::string merge_dir;
-    auto* batch = app.add_subcommand("batch", "run many tasks (a sweep file: its variants), in parallel, into one sub-folder each, with batch.csv");
-    batch->add_option("TASK", batch_files, "task files (a file with a sweep stands for all its variants)");
-    batch->add_flag("--resume", batch_options.resume, "skip tasks whose sub-folder holds a complete run of the same task");
-    batch->add_option("--merge", merge_dir, "DIR: write DIR/batch.csv from the shards' batch.<i>-of-<N>.csv files");
     std::string batch_jobs;
-    batch->add_option("-j,--jobs", batch_jobs, "tasks at once, 1 to 256 (default 1)");
-    batch->add_option("-o,--output", batch_options.output_dir, "output folder (default out)");
-    batch->add_option("--shard", shard, "i/N: run only the i-th of N interleaved shares of the tasks (1 <= i <= N)");
-    batch->add_flag("--plots", batch_plots, "write the PNGs of every task too");
-    batch->callback([&] {
-        action = [&] {
-            if (batch->count("--merge")) {
-                if (!batch_files.empty()) throw usage("batch --merge DIR takes no task files (the shards' list is in DIR)");
-                for (const char* o : {"--shard", "--resume", "-j", "-o", "--plots"})
-                    if (batch->count(o)) throw usage(std::string("batch --merge DIR takes no ") + o);
-                return merge_batch(merge_dir, out, err);
-            }
-            if (batch_files.empty()) throw usage("batch: give at least one task file (or --merge DIR)");
-            if (!batch_jobs.empty()) batch_options.jobs = static_cast<int>(strict_integer("batch -j", batch_jobs, 1, 256));
-            if (batch->count("--shard")) parse_shard(shard, batch_options);
-            batch_options.plots = batch_plots;
-            batch_options.progress = isatty(2) != 0;
-            return run_batch(batch_files, batch_options, out, err);
-        };
-    });
+    CLI::App* batch = nullptr;
+    if (wanted("batch")) {
+        batch = app.add_subcommand("batch", "run many tasks (a sweep file: its variants), in parallel, into one sub-folder each, with batch.csv");
+        batch->add_option("TASK", batch_files, "task files (a file with a sweep stands for all its variants)");
+        batch->add_flag("--resume", batch_options.resume, "skip tasks whose sub-folder holds a complete run of the same task");
+        batch->add_option("--merge", merge_dir, "DIR: write DIR/batch.csv from the shards' batch.<i>-of-<N>.csv files");
+        batch->add_option("-j,--jobs", batch_jobs, "tasks at once, 1 to 256 (default 1)");
+        batch->add_option("-o,--output", batch_options.output_dir, "output folder (default out)");
+        batch->add_option("--shard", shard, "i/N: run only the i-th of N interleaved shares of the tasks (1 <= i <= N)");
+        batch->add_flag("--plots", batch_plots, "write the PNGs of every task too");
+        batch->callback([&] {
+            action = [&] {
+                if (batch->count("--merge")) {
+                    if (!batch_files.empty()) throw usage("batch --merge DIR takes no task files (the shards' list is in DIR)");
+                    for (const char* o : {"--shard", "--resume", "-j", "-o", "--plots"})
+                        if (batch->count(o)) throw usage(std::string("batch --merge DIR takes no ") + o);
+                    return merge_batch(merge_dir, out, err);
+                }
+                if (batch_files.empty()) throw usage("batch: give at least one task file (or --merge DIR)");
+                if (!batch_jobs.empty()) batch_options.jobs = static_cast<int>(strict_integer("batch -j", batch_jobs, 1, 256));
+                if (batch->count("--shard")) parse_shard(shard, batch_options);
+                batch_options.plots = batch_plots;
+                batch_options.progress = isatty(2) != 0;
+                return run_batch(batch_files, batch_options, out, err);
+            };
+        });
+    }
 
     std::vector<std::string> compare_files, compare_tols;
     std::string compare_rtol = "1e-9", compare_atol = "1e-12";
     bool compare_json = false;
-    auto* compare = app.add_subcommand("compare", "compare two CSV files, or every CSV of two folders (exit 1 when they differ)");
-    compare->add_option("A B", compare_files, "the two CSV files, or two folders")->expected(2)->required();
-    compare->add_option("--rtol", compare_rtol, "relative tolerance (default 1e-9)");
-    compare->add_option("--atol", compare_atol, "absolute tolerance (default 1e-12)");
-    compare->add_option("--tol", compare_tols, "COLUMN=RTOL[,ATOL]: that column's tolerances (repeatable)")->take_all()->expected(1);
-    compare->add_flag("--json", compare_json, "write the report as one JSON object");
-    compare->callback([&] {
-        action = [&] {
-            const char* expected = "a tolerance (a finite decimal number >= 0)";
-            CompareOptions options;
-            options.tolerance.rtol = strict_number("compare --rtol", compare_rtol, expected);
-            options.tolerance.atol = strict_number("compare --atol", compare_atol, expected);
-            if (!(options.tolerance.rtol >= 0.0) || !(options.tolerance.atol >= 0.0))
-                throw InputError("--rtol/--atol", "tolerances must be >= 0");
-            for (const std::string& t : compare_tols) parse_column_tolerance(t, options);
-            return command_compare(compare_files[0], compare_files[1], options, compare_json, out, err);
-        };
-    });
+    CLI::App* compare = nullptr;
+    if (wanted("compare")) {
+        compare = app.add_subcommand("compare", "compare two CSV files, or every CSV of two folders (exit 1 when they differ)");
+        compare->add_option("A B", compare_files, "the two CSV files, or two folders")->expected(2)->required();
+        compare->add_option("--rtol", compare_rtol, "relative tolerance (default 1e-9)");
+        compare->add_option("--atol", compare_atol, "absolute tolerance (default 1e-12)");
+        compare->add_option("--tol", compare_tols, "COLUMN=RTOL[,ATOL]: that column's tolerances (repeatable)")->take_all()->expected(1);
+        compare->add_flag("--json", compare_json, "write the report as one JSON object");
+        compare->callback([&] {
+            action = [&] {
+                const char* expected = "a tolerance (a finite decimal number >= 0)";
+                CompareOptions options;
+                options.tolerance.rtol = strict_number("compare --rtol", compare_rtol, expected);
+                options.tolerance.atol = strict_number("compare --atol", compare_atol, expected);
+                if (!(options.tolerance.rtol >= 0.0) || !(options.tolerance.atol >= 0.0))
+                    throw InputError("--rtol/--atol", "tolerances must be >= 0");
+                for (const std::string& t : compare_tols) parse_column_tolerance(t, options);
+                return command_compare(compare_files[0], compare_files[1], options, compare_json, out, err);
+            };
+        });
+    }
 
     bool presets_json = false;
-    auto* list = app.add_subcommand("presets", "list the robot presets and their parameters");
-    list->add_flag("--json", presets_json, "write one JSON object (SI units, rad)");
-    list->callback([&] { action = [&] { return command_presets(presets_json, out); }; });
+    CLI::App* list = nullptr;
+    if (wanted("presets")) {
+        list = app.add_subcommand("presets", "list the robot presets and their parameters");
+        list->add_flag("--json", presets_json, "write one JSON object (SI units, rad)");
+        list->callback([&] { action = [&] { return command_presets(presets_json, out); }; });
+    }
 
     // Arguments: the command first (an unknown one gets a "did you mean"), numbers parsed strictly by
     // the commands themselves, option values checked, leftovers refused; every error "scarasim: error: ".
-    std::vector<std::string> args(argv + 1, argv + argc);
-    if (!args.empty() && args[0] == "help") {  // `scarasim help [COMMAND]` is `scarasim [COMMAND] --help`
-        args.erase(args.begin());
-        args.resize(std::min<size_t>(args.size(), 1));
-        args.push_back("--help");
-    }
     try {
         if (!args.empty() && args[0].size() > 0 && args[0][0] != '-' &&
             std::find(kCommands.begin(), kCommands.end(), args[0]) == kCommands.end())
@@ -641,19 +679,19 @@ int run_cli(int argc, const char* const* argv, std::ostream& out, std::ostream& 
         }
         for (const CLI::App* command : app.get_subcommands()) refuse_leftovers(*command);
         refuse_leftovers(app);
-        require_value(*run, "--output", run_options.output_dir);
-        require_value(*batch, "--output", batch_options.output_dir);
-        require_value(*batch, "--shard", shard);
-        require_value(*batch, "--merge", merge_dir);
-        require_value(*envelope, "--output", env_png, true);
-        require_value(*envelope, "--csv", env_csv, true);
+        require_value(run, "--output", run_options.output_dir);
+        require_value(batch, "--output", batch_options.output_dir);
+        require_value(batch, "--shard", shard);
+        require_value(batch, "--merge", merge_dir);
+        require_value(envelope, "--output", env_png, true);
+        require_value(envelope, "--csv", env_csv, true);
         for (auto [command, choice] : {std::pair{fk, &fk_robot}, {ik, &ik_robot}, {jac, &jac_robot}, {dyn, &dyn_robot},
                                        {envelope, &env_robot}}) {
-            require_value(*command, "--robot", choice->preset);
-            require_value(*command, "--task", choice->task);
+            require_value(command, "--robot", choice->preset);
+            require_value(command, "--task", choice->task);
         }
-        require_value(*ik, "--elbow", ik_request.elbow);
-        require_value(*ik, "--method", ik_request.method);
+        require_value(ik, "--elbow", ik_request.elbow);
+        require_value(ik, "--method", ik_request.method);
     } catch (const InputError& e) {
         err << "scarasim: error: " << printable(e.what()) << "\n";
         return 2;
