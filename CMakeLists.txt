@@ -212,13 +212,17 @@ target_link_libraries(scarasim PRIVATE scarasim_cli scarasim_warnings)
 # static program with crtbeginT.o, which registers the .eh_frame section with the unwinder, and the
 # first exception then sorts every unwind entry of the program (2.5 ms here: --version and every error
 # throw one); cmake/static-eh.specs takes crtbegin.o instead and --eh-frame-hdr gives the unwinder its
-# sorted table, as in a dynamic program. cmake/StaticExecutable.cmake checks at configure time that such
-# a program catches its exceptions and runs a thread; otherwise a non-PIE executable with libstdc++ and
-# libgcc linked in (no symbols to look up, no relocations to apply).
+# sorted table, as in a dynamic program. With lld, the functions a typical process executes come first,
+# side by side (cmake/scarasim.symbol-order). cmake/StaticExecutable.cmake checks at configure time that
+# such a program catches its exceptions and runs a thread; otherwise a non-PIE executable with libstdc++
+# and libgcc linked in (no symbols to look up, no relocations to apply).
 if(SCARASIM_STATIC_DEPS AND NOT SCARASIM_SANITIZE AND NOT SCARASIM_FUZZ)
   include(cmake/StaticExecutable.cmake)
   if(SCARASIM_STATIC_EXECUTABLE)
     target_link_options(scarasim PRIVATE ${SCARASIM_STATIC_EXECUTABLE_OPTIONS})
+    if(SCARASIM_STATIC_EXECUTABLE_LLD)
+      set_property(TARGET scarasim APPEND PROPERTY LINK_DEPENDS ${PROJECT_SOURCE_DIR}/cmake/scarasim.symbol-order)
+    endif()
   else()
     target_link_options(scarasim PRIVATE -no-pie -static-libstdc++ -static-libgcc)
   endif()

@@ -20,3 +20,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/numerical_ik_sweep.cpp)
   add_executable(numerical_ik_sweep numerical_ik_sweep.cpp)
   target_link_libraries(numerical_ik_sweep PRIVATE scarasim::scarasim scarasim_warnings)
 endif()
+
+# Whole processes side by side: CPU time (task clock), page faults and wall time, medians of N runs
+# started round-robin (bench/process_floor.sh, bench/ab.sh). Linux only; needs no library.
+if(CMAKE_SYSTEM_NAME STREQUAL "Linux" AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/process_cost.cpp)
+  add_executable(process_cost process_cost.cpp)
+  target_link_libraries(process_cost PRIVATE scarasim_warnings)
+endif()

@@ -49,6 +49,15 @@ for round in 1 2 3; do
   echo "/bin/true $floor | --version $v_old -> $v_new | free swing run --no-plots $s_old -> $s_new" \
        "($(awk -v a="$s_old" -v b="$s_new" 'BEGIN {printf "%.2f", a / b}')x)"
 done
+# CPU time of the whole process (task clock: exec, page faults, the program, exit), page faults and wall
+# time, medians of 150 runs of each command started round-robin (bench/process_cost.cpp), with the
+# bare-process floor beside them: /bin/true and a static C++ program that only prints.
+g++ -O2 -std=c++17 "$root/bench/process_cost.cpp" -o "$work/process_cost"
+printf '#include <cstdio>\nint main() { std::puts("hello"); }\n' >"$work/hello.cpp"
+g++ -O2 -static "$work/hello.cpp" -o "$work/hello"
+echo "== whole processes, medians of 150 round-robin runs: cpu_ms q1 q3 faults wall_ms command ($rev = $old)"
+"$work/process_cost" 150 /bin/true :: "$work/hello" :: "$old/scarasim" --version :: "$new/scarasim" --version :: \
+  "$old/scarasim" "${swing[@]}" :: "$new/scarasim" "${swing[@]}"
 # perf stat (when present) times the process without bash's fork in the figure; it prints means.
 if command -v perf >/dev/null && perf stat -r 1 /bin/true >/dev/null 2>&1; then
   perf_ms() { perf stat -r 40 "$@" 2>&1 >/dev/null | awk '/seconds time elapsed/ {printf "%.2f", $1 * 1000}'; }
