@@ -55,9 +55,12 @@ done
 g++ -O2 -std=c++17 "$root/bench/process_cost.cpp" -o "$work/process_cost"
 printf '#include <cstdio>\nint main() { std::puts("hello"); }\n' >"$work/hello.cpp"
 g++ -O2 -static "$work/hello.cpp" -o "$work/hello"
-echo "== whole processes, medians of 150 round-robin runs: cpu_ms q1 q3 faults wall_ms command ($rev = $old)"
-"$work/process_cost" 150 /bin/true :: "$work/hello" :: "$old/scarasim" --version :: "$new/scarasim" --version :: \
-  "$old/scarasim" "${swing[@]}" :: "$new/scarasim" "${swing[@]}"
+# Copies of both executables (bench/process_floor.sh: a file the linker wrote is slower to start).
+cp "$old/scarasim" "$work/scarasim.old"
+cp "$new/scarasim" "$work/scarasim.new"
+echo "== whole processes, medians of 150 round-robin runs: cpu_ms q1 q3 faults wall_ms command (old = $rev)"
+"$work/process_cost" 150 /bin/true :: "$work/hello" :: "$work/scarasim.old" --version :: "$work/scarasim.new" --version :: \
+  "$work/scarasim.old" "${swing[@]}" :: "$work/scarasim.new" "${swing[@]}"
 # perf stat (when present) times the process without bash's fork in the figure; it prints means.
 if command -v perf >/dev/null && perf stat -r 1 /bin/true >/dev/null 2>&1; then
   perf_ms() { perf stat -r 40 "$@" 2>&1 >/dev/null | awk '/seconds time elapsed/ {printf "%.2f", $1 * 1000}'; }

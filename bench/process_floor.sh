@@ -14,9 +14,13 @@
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${1:-$root/build}" n="${2:-200}"
-bin="$build/scarasim"
 work="$(mktemp -d "${TMPDIR:-/tmp}/scarasim-floor.XXXXXX")"
 trap 'rm -rf "$work"' EXIT
+# A copy, as an installed executable is: the page cache of a file the linker wrote holds small pages,
+# that of a copy (or of a file read from disk) large ones, and a process of the same bytes takes ~0.5 ms
+# and 5 page faults more from the linker's file on this machine.
+cp "$build/scarasim" "$work/scarasim"
+bin="$work/scarasim"
 
 cost="$build/bench/process_cost"
 [ -x "$cost" ] || { g++ -O2 -std=c++17 "$root/bench/process_cost.cpp" -o "$work/process_cost"; cost="$work/process_cost"; }
