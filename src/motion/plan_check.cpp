@@ -51,7 +51,18 @@ struct SegmentJudge {
           index(i),
           segment(tr.segments()[i]),
           scan([&tr, &m, i](double t) { return segment_state(tr, m, i, t); }, global_breakpoints(tr.segments()[i])),
-          violations(out) {}
+          violations(out) {
+        // A motor torque over its torque-speed curve has a corner where the motor speed passes one of the
+        // curve's points: those instants are grid points (a peak there can be narrower than the grid).
+        if (m.has_drives()) {
+            std::vector<Quantity> corners;
+            for (int j = 0; j < 2; ++j)
+                for (const TorqueSpeedPoint& p : m.drive(j).torque_speed)
+                    if (p.speed > 0.0)
+                        corners.push_back([j, w = p.speed](const MotionState& s) { return std::abs(s.w_m[j]) - w; });
+            scan.add_crossings(corners);
+        }
+    }
 
     static std::vector<double> global_breakpoints(const Segment& s) {
         std::vector<double> times = s.breakpoints();
@@ -193,6 +204,7 @@ struct SegmentJudge {
             const Extremum pw = peak([j](const MotionState& s) { return std::abs(s.tau_m[j] * s.w_m[j]); });
             if (pw.found()) z.peak_power = std::max(z.peak_power, pw.value);
             z.rms_torque += scan.integral(where_solvable([j](const MotionState& s) { return s.tau_m[j] * s.tau_m[j]; }));
+            z.rms_speed += scan.integral(where_solvable([j](const MotionState& s) { return s.w_m[j] * s.w_m[j]; }));
             z.mean_power += scan.integral_of_magnitude(where_solvable([j](const MotionState& s) { return s.tau_m[j] * s.w_m[j]; }));
             const Extremum inertia = peak([this, j](const MotionState& s) { return mass_matrix(model, s.q)(j, j); });
             if (inertia.found()) max_joint_inertia[j] = std::max(max_joint_inertia[j], inertia.value);
@@ -275,6 +287,7 @@ PlanReport check_plan(const Trajectory& trajectory, const RobotModel& model) {
             const DriveParameters& d = model.drive(j);
             z.rated_torque = d.rated_torque;
             z.rms_torque = m.duration > 0.0 ? std::sqrt(z.rms_torque / m.duration) : 0.0;
+            z.rms_speed = m.duration > 0.0 ? std::sqrt(z.rms_speed / m.duration) : 0.0;
             z.mean_power = m.duration > 0.0 ? z.mean_power / m.duration : 0.0;
             z.rms_ratio = z.rms_torque / d.rated_torque;
             const double reflected = d.gear_ratio * d.gear_ratio * d.rotor_inertia;
