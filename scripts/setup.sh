@@ -10,7 +10,7 @@ packages=(build-essential cmake pkg-config
           libboost-filesystem-dev libboost-system-dev libboost-dev
           libcli11-dev libyaml-cpp-dev libinih-dev gnuplot-nox
           libgtest-dev libgmock-dev libbenchmark-dev nlohmann-json3-dev
-          lld valgrind    # lld: the executable in the order of cmake/scarasim.symbol-order; valgrind: scripts/order_symbols.sh
+          lld             # the executable in the order of cmake/scarasim.symbol-order (scripts/order_symbols.sh also needs valgrind)
           slurmctld slurmd slurm-client munge   # Slurm: the test of scripts/slurm_submit.sh (slurm_local.sh)
           pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib)
 
