@@ -200,6 +200,19 @@ TEST_F(SweepTest, RunRefersToBatchAndCheckValidatesEveryVariant) {
     EXPECT_EQ(far.code, 1) << far.out;
     EXPECT_NE(far.out.find("sw-1 (motion[0].to = [0.3, 0.3]): feasible"), std::string::npos) << far.out;
     EXPECT_NE(far.out.find("sw-2 (motion[0].to = [0.5, 0.3]): infeasible"), std::string::npos) << far.out;
+    EXPECT_NE(far.out.find("far.yaml: a valid sweep of 2 tasks, 1 failing"), std::string::npos) << far.out;
+    // A feasible plan whose motor overheats (rated torque swept down) fails, and says it is not the plan.
+    write("hot.yaml", "name: hot\nrobot:\n  drives:\n"
+                      "    - {gear_ratio: 80, torque_speed: [[0, 3.8]], rated_torque: 3.8, max_speed: 6000}\n"
+                      "    - {gear_ratio: 50, torque_speed: [[0, 2.2]], rated_torque: 2.2, max_speed: 6000}\n"
+                      "start: {xy: [0.40, -0.15], elbow: righty}\n"
+                      "motion:\n  - {type: line, to: [0.40, 0.15], profile: time_optimal}\n"
+                      "sweep:\n  robot.drives[0].rated_torque: [3.8, 0.01]\n");
+    const test::Result hot = scarasim("check hot.yaml");
+    EXPECT_EQ(hot.code, 1) << hot.out;
+    EXPECT_NE(hot.out.find("hot-1 (robot.drives[0].rated_torque = 3.8): feasible\n"), std::string::npos) << hot.out;
+    EXPECT_NE(hot.out.find("hot-2 (robot.drives[0].rated_torque = 0.01): feasible plan, fails"), std::string::npos) << hot.out;
+    EXPECT_NE(hot.out.find("joint 1 motor overheats"), std::string::npos) << hot.out;
 }
 
 TEST_F(SweepTest, BatchCsvHasAColumnPerSweptKeyBeforeTheResults) {

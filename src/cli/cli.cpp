@@ -164,7 +164,7 @@ int command_check(const std::string& file, bool json, std::ostream& out, std::os
     // Each variant planned and judged; one line each (--json: {"file", "variants": [each check's object]}).
     const Sweep& sweep = *tf.sweep;
     int worst = 0;
-    size_t infeasible = 0;
+    size_t failing = 0;
     JsonWriter j(out);
     if (json) j.begin_object().value("file", file).begin_array("variants");
     for (size_t k = 0; k < sweep.size(); ++k) {
@@ -174,10 +174,13 @@ int command_check(const std::string& file, bool json, std::ostream& out, std::os
         if (json) {
             write_check_json(j, task, r);
         } else {
-            out << task.name << " (" << printable(sweep.describe(k)) << "): " << (r.exit_code == 0 ? "feasible" : "infeasible") << "\n";
+            // A feasible plan can still fail (a motor that overheats over the repeated cycle).
+            const bool feasible_plan = r.plan && r.plan->feasible();
+            out << task.name << " (" << printable(sweep.describe(k))
+                << "): " << (r.exit_code == 0 ? "feasible" : feasible_plan ? "feasible plan, fails" : "infeasible") << "\n";
         }
         if (r.exit_code != 0) {
-            ++infeasible;
+            ++failing;
             err << "scarasim: failed: " << task.name << ": " << printable(r.error) << "\n";
         }
         worst = std::max(worst, r.exit_code);
@@ -186,7 +189,7 @@ int command_check(const std::string& file, bool json, std::ostream& out, std::os
         j.end_array().end_object();
         out << "\n";
     } else if (worst == 0) out << "ok: " << file << " is a valid sweep of " << sweep.size() << " tasks, every plan feasible\n";
-    else out << file << ": a valid sweep of " << sweep.size() << " tasks, " << infeasible << " infeasible\n";
+    else out << file << ": a valid sweep of " << sweep.size() << " tasks, " << failing << " failing\n";
     return worst;
 }
 
