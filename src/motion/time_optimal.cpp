@@ -768,7 +768,9 @@ public:
     // raises speeds, and the check between grid points (which includes them) holds the true model.
     std::vector<unsigned> at_speed;
 
-    void run();
+    /// Solve passes until every limit holds between grid points (or kMaxPasses), at most `most` of them
+    /// in this call; a later call goes on from there.
+    void run(int most = kMaxPasses);
     /// The grid before the points towards rest were added, each interval split where a motor's curve
     /// changes along it in the solution by more than kCurveStep of its value (u is constant on an interval,
     /// so where the available torque falls with speed it holds the interval to its worse end: a loss of
@@ -802,6 +804,7 @@ private:
     const RobotModel& model_;
     const JointPath& path_;
     std::vector<double> base_;  // the grid with breakpoints and prescribed speeds, before the rest halvings
+    bool settled_ = false;      // the last pass changed nothing
     std::function<std::string(double)> describe_;
     std::function<std::string(double, double)> speed_;
     std::vector<double> pinned_;  // x prescribed at each grid point (NaN: free)
@@ -923,16 +926,17 @@ Solver::Solver(const RobotModel& model, const JointPath& path, double length, co
     at_speed.assign(n, 0u);
 }
 
-void Solver::run() {
-    for (passes = 1; passes <= kMaxPasses; ++passes) {
+void Solver::run(int most) {
+    while (!settled_ && passes < std::min(most, kMaxPasses)) {
+        ++passes;
         backward();
         forward();
         const bool relaxed = passes == 1 && lim.coulomb() && resolve_coulomb();
         const bool braking = lim.drives() && resolve_efficiency();
         const bool tightened = tighten();
-        if (!tightened && !relaxed && !braking) break;
+        settled_ = !tightened && !relaxed && !braking;
     }
-    passes = std::min(passes, kMaxPasses);
+    smallest_factor = 1.0;
     for (const Factors& f : factors_) smallest_factor = std::min(smallest_factor, f.smallest());  // (none: 1)
 }
 
@@ -1224,16 +1228,15 @@ TimeOptimalProfile::TimeOptimalProfile(const RobotModel& model, const JointPath&
     if (!(options.v0 >= 0.0) || !(options.v1 >= 0.0) || !std::isfinite(options.v0) || !std::isfinite(options.v1))
         throw std::invalid_argument("a time-optimal profile needs finite end speeds >= 0");
     std::unique_ptr<Solver> solved = std::make_unique<Solver>(model, path, length, options);
-    solved->run();
     if (solved->lim.drives()) {
-        // Where a torque-speed curve changes quickly along the solution, again on a finer grid there.
+        // Where a torque-speed curve changes quickly along the first pass's solution, solved on a grid
+        // that is finer there.
+        solved->run(1);
         TimeOptimalOptions finer = options;
         finer.grid_points = solved->refined_grid();
-        if (finer.grid_points.size() > solved->base_size()) {
-            solved = std::make_unique<Solver>(model, path, length, finer);
-            solved->run();
-        }
+        if (finer.grid_points.size() > solved->base_size()) solved = std::make_unique<Solver>(model, path, length, finer);
     }
+    solved->run();
     Solver& solver = *solved;
     s_ = std::move(solver.s);
     x_ = std::move(solver.x);
