@@ -20,11 +20,6 @@ option(SCARASIM_STATIC_DEPS "Link SUNDIALS, yaml-cpp, inih, Boost, the C++ runti
 if(SCARASIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
-  # GCC's flow analysis under the sanitizers' instrumentation reports libstdc++'s own std::regex and
-  # std::function as maybe uninitialized (false positives, GCC 12); the uninstrumented build keeps the warning.
-  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    add_compile_options(-Wno-maybe-uninitialized)
-  endif()
 endif()
 # The fuzz build (scripts/fuzz.sh, its own build folder): everything instrumented for coverage and
 # checked by ASan and UBSan; the fuzz targets add -fsanitize=fuzzer (libFuzzer's main) when linked.
