@@ -126,39 +126,8 @@ void BM_SimulateFreeSwing10s(benchmark::State& s) {
     s.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// Time-optimal scaling at 1000 grid intervals of one 300 mm stroke of configs/cycle_3kg.yaml, without friction and with viscous [1, 0.5] N m s/rad and
-// Coulomb [2, 1] N m friction.
-void time_optimal_line(benchmark::State& s, bool friction) {
-    RobotParameters p = *find_preset("irb910sc-0.55");
-    p.payload = 3.0;
-    p.max_acceleration = deg_to_rad(Vec2(6000, 12000));
-    p.max_torque = Vec2(60, 25);
-    if (friction) {
-        p.friction.viscous = Vec2(1.0, 0.5);
-        p.friction.coulomb = Vec2(2.0, 1.0);
-    }
-    const RobotModel model(p);
-    const Path path = Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15));
-    const PathBranch branch(model, path, Elbow::righty, inverse_kinematics(model, path.start(), Elbow::righty).q[0]);
-    const JointPath along = cartesian_joint_path(model, path, branch);
-    for (auto _ : s) {
-        const TimeOptimalProfile profile(model, along, path.length());
-        benchmark::DoNotOptimize(profile.duration());
-    }
-}
-
-// The same stroke under the assumed drives of configs/drives_0.55.yaml alone (no joint torque or
-// acceleration limits; ABB's joint speeds): motor torque-speed curves, efficiency, rotor inertia, motor friction.
-void BM_TimeOptimalLine300mmDrives(benchmark::State& s) {
-    RobotParameters p = *find_preset("irb910sc-0.55");
-    p.payload = 3.0;
-    DriveParameters d1, d2;
-    const double rpm = 2.0 * kPi / 60.0;
-    d1.gear_ratio = 80, d1.rotor_inertia = 0.39e-4, d1.efficiency = 0.8, d1.viscous = 2.0e-5, d1.coulomb = 0.02;
-    d1.torque_speed = {{0.0, 3.8}, {4000 * rpm, 3.8}, {6000 * rpm, 2.0}}, d1.rated_torque = 1.27, d1.max_speed = 6000 * rpm;
-    d2.gear_ratio = 50, d2.rotor_inertia = 0.16e-4, d2.efficiency = 0.8, d2.viscous = 1.0e-5, d2.coulomb = 0.01;
-    d2.torque_speed = {{0.0, 2.23}, {4000 * rpm, 2.23}, {6000 * rpm, 1.1}}, d2.rated_torque = 0.637, d2.max_speed = 6000 * rpm;
-    p.drives = std::array<DriveParameters, 2>{d1, d2};
+// Time-optimal scaling at 1000 grid intervals of one 300 mm stroke of configs/cycle_3kg.yaml on the robot `p`.
+void time_optimal_stroke(benchmark::State& s, const RobotParameters& p) {
     const RobotModel model(p);
     const Path path = Path::line(Vec2(0.40, -0.15), Vec2(0.40, 0.15));
     const PathBranch branch(model, path, Elbow::righty, inverse_kinematics(model, path.start(), Elbow::righty).q[0]);
@@ -169,6 +138,35 @@ void BM_TimeOptimalLine300mmDrives(benchmark::State& s) {
         s.counters["passes"] = profile.passes();
         s.counters["grid"] = static_cast<double>(profile.grid().size());
     }
+}
+
+// Under the limits of cycle_3kg.yaml, without friction and with viscous [1, 0.5] N m s/rad and Coulomb
+// [2, 1] N m friction.
+void time_optimal_line(benchmark::State& s, bool friction) {
+    RobotParameters p = *find_preset("irb910sc-0.55");
+    p.payload = 3.0;
+    p.max_acceleration = deg_to_rad(Vec2(6000, 12000));
+    p.max_torque = Vec2(60, 25);
+    if (friction) {
+        p.friction.viscous = Vec2(1.0, 0.5);
+        p.friction.coulomb = Vec2(2.0, 1.0);
+    }
+    time_optimal_stroke(s, p);
+}
+
+// Under the assumed drives of configs/drives_0.55.yaml alone (no joint torque or acceleration limits;
+// ABB's joint speeds): motor torque-speed curves, efficiency, rotor inertia, motor friction.
+void BM_TimeOptimalLine300mmDrives(benchmark::State& s) {
+    RobotParameters p = *find_preset("irb910sc-0.55");
+    p.payload = 3.0;
+    DriveParameters d1, d2;
+    const double rpm = 2.0 * kPi / 60.0;
+    d1.gear_ratio = 80, d1.rotor_inertia = 0.39e-4, d1.efficiency = 0.8, d1.viscous = 2.0e-5, d1.coulomb = 0.02;
+    d1.torque_speed = {{0.0, 3.8}, {4000 * rpm, 3.8}, {6000 * rpm, 2.0}}, d1.rated_torque = 1.27, d1.max_speed = 6000 * rpm;
+    d2.gear_ratio = 50, d2.rotor_inertia = 0.16e-4, d2.efficiency = 0.8, d2.viscous = 1.0e-5, d2.coulomb = 0.01;
+    d2.torque_speed = {{0.0, 2.23}, {4000 * rpm, 2.23}, {6000 * rpm, 1.1}}, d2.rated_torque = 0.637, d2.max_speed = 6000 * rpm;
+    p.drives = std::array<DriveParameters, 2>{d1, d2};
+    time_optimal_stroke(s, p);
 }
 
 void BM_TimeOptimalLine300mm(benchmark::State& s) { time_optimal_line(s, false); }
