@@ -157,7 +157,7 @@ struct EndValues {
     double qd[2] = {0.0, 0.0}, th[2] = {0.0, 0.0};
 };
 
-double friction(const SpeedTerm& f, const EndValues& e) {
+double speed_term(const SpeedTerm& f, const EndValues& e) {
     return f.joint < 0 ? 0.0 : speed_term(f, e.qd[f.joint], e.th[f.joint]);
 }
 
@@ -463,7 +463,7 @@ double largest_y(const IntervalRows& ir, double x, double lo, double hi) {
     }
     const EndValues ex = ir.values(ir.d0, x);
     double base[kMaxRows];
-    for (int k = 0; k < ir.n; ++k) base[k] = ir.row[k].p * x + ir.row[k].r + friction(ir.row[k].fx, ex);
+    for (int k = 0; k < ir.n; ++k) base[k] = ir.row[k].p * x + ir.row[k].r + speed_term(ir.row[k].fx, ex);
     double y = hi;
     for (int round = 0; round < 4 * kMaxRows; ++round) {
         const EndValues ey = ir.values(ir.d1, y);
@@ -471,7 +471,7 @@ double largest_y(const IntervalRows& ir, double x, double lo, double hi) {
         double most = 0.0, g_worst = 0.0;
         for (int k = 0; k < ir.n; ++k) {
             const Row& r = ir.row[k];
-            const double g = r.k * (y - x) + r.q * y + base[k] + friction(r.fy, ey);
+            const double g = r.k * (y - x) + r.q * y + base[k] + speed_term(r.fy, ey);
             if (!(g > r.tol)) continue;
             const double step = g / std::max(std::abs(r.k + r.q), 1e-300);  // how far down it asks, roughly
             if (worst < 0 || step > most) worst = k, most = step, g_worst = g;
@@ -569,7 +569,7 @@ void linearise(const IntervalRows& ir, double xg, double yg, const Interval& nex
     const EndValues ex = ir.values(ir.d0, xg), ey = ir.values(ir.d1, yg);
     for (int k = 0; k < ir.n; ++k) {
         const Row& r = ir.row[k];
-        const double fx = friction(r.fx, ex), fy = friction(r.fy, ey);
+        const double fx = speed_term(r.fx, ex), fy = speed_term(r.fy, ey);
         const double sx = ir.slope(r.fx, ir.d0, xg, z_chord), sy = ir.slope(r.fy, ir.d1, yg, z_chord);
         lp.add(two_delta * (r.k + r.q + sy), r.p + r.q + sx + sy, -(r.r + fx - sx * xg + fy - sy * yg));
     }
