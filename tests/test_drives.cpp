@@ -185,16 +185,7 @@ TEST(Drive, SimulationUnderFeedforwardFollowsThePlanThroughTheGears) {
     RobotParameters p = driven_arm(0.8);
     p.gravity = Vec2::Zero();
     const RobotModel model(p);
-    PoseTarget start;
-    start.xy = Vec2(0.40, 0.0);
-    start.elbow = Elbow::righty;
-    MotionSpec line;
-    line.type = MotionType::line;
-    line.to.xy = Vec2(0.20, 0.40);
-    line.speed = 0.5;
-    line.accel = 2.0;
-    validate_motion(model, start, {line});
-    const Trajectory traj = plan_motion(model, resolve_start(model, start), {line});
+    const Trajectory traj = test::plan_line(model);
     const Controller c(ControllerKind::feedforward, model, Vec2::Zero(), Vec2::Zero(), &traj, traj.start_q());
     SimulationOptions o;
     o.duration = traj.duration();
@@ -500,17 +491,8 @@ SimulationRecord servo_run(std::optional<double> servo_rate, std::optional<doubl
         p.drives = d;
     }
     const RobotModel model(p);
-    PoseTarget start;
-    start.xy = Vec2(0.40, 0.0);
-    start.elbow = Elbow::righty;
-    MotionSpec line;
-    line.type = MotionType::line;
-    line.to.xy = Vec2(0.20, 0.40);
-    line.speed = 1.0;
-    line.accel = 8.0;
-    validate_motion(model, start, {line});
     static std::vector<Trajectory> keep;  // the controller holds a pointer
-    keep.push_back(plan_motion(model, resolve_start(model, start), {line}));
+    keep.push_back(test::plan_line(model, 1.0, 8.0));
     const Trajectory& traj = keep.back();
     const Controller c(ControllerKind::computed_torque, model, Vec2(2500, 2500), Vec2(100, 100), &traj, traj.start_q());
     SimulationOptions o;

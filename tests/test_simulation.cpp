@@ -121,19 +121,7 @@ TEST(Simulation, JointLimitStopsTheRunAtTheCrossing) {
     EXPECT_DOUBLE_EQ(r.rows[1].t, 0.01);
 }
 
-// A line of the tip from (0.40, 0) to (0.20, 0.40), trapezoid in path speed, planned for `model`.
-Trajectory plan_line(const RobotModel& model) {
-    PoseTarget start;
-    start.xy = Vec2(0.40, 0.0);
-    start.elbow = Elbow::righty;
-    MotionSpec line;
-    line.type = MotionType::line;
-    line.to.xy = Vec2(0.20, 0.40);
-    line.speed = 0.5;
-    line.accel = 2.0;
-    validate_motion(model, start, {line});
-    return plan_motion(model, resolve_start(model, start), {line});
-}
+using test::plan_line;
 
 double track_line(double payload_unknown_to_controller) {
     RobotParameters plant_parameters = test::preset_parameters();

@@ -5,8 +5,24 @@
 
 #include "scarasim/model/presets.hpp"
 #include "scarasim/model/robot_model.hpp"
+#include "scarasim/motion/planner.hpp"
 
 namespace scarasim::test {
+
+// A line of the tip from (0.40, 0) to (0.20, 0.40), righty, trapezoid in path speed [m/s, m/s^2], planned
+// for `model`.
+inline Trajectory plan_line(const RobotModel& model, double speed = 0.5, double accel = 2.0) {
+    PoseTarget start;
+    start.xy = Vec2(0.40, 0.0);
+    start.elbow = Elbow::righty;
+    MotionSpec line;
+    line.type = MotionType::line;
+    line.to.xy = Vec2(0.20, 0.40);
+    line.speed = speed;
+    line.accel = accel;
+    validate_motion(model, start, {line});
+    return plan_motion(model, resolve_start(model, start), {line});
+}
 
 inline RobotParameters preset_parameters(const std::string& name = "irb910sc-0.55") {
     return *find_preset(name);
